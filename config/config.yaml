@@ -1,0 +1,49 @@
+# coarsedrag configuration. The values here are the embedded default scene, `demo`;
+# the files in scenes/ override them (snakemake --configfile config/scenes/<name>.yaml).
+# Physical parameters are those of Table 1 of Ozel et al. (2016).
+scene: demo
+
+material:
+  rho_p: 1500.0        # particle density [kg/m3]
+  rho_g: 1.3           # gas density [kg/m3]
+  mu_g: 1.8e-5         # gas dynamic viscosity [Pa s]
+  gravity: 9.81        # |g| [m/s2], pointing along -z
+  young: 1.0e+6         # Young's modulus [Pa]
+  poisson: 0.42        # Poisson's ratio
+  restitution: 0.9     # normal coefficient of restitution
+  friction: 0.5        # Coulomb friction coefficient
+
+# every (particle diameter [m], domain-averaged solid fraction) pair to simulate
+cases:
+  - {d_p: 75.0e-6, phi: 0.1}
+
+domain:
+  size_dp: [24, 24, 48]   # box edges (x, y, z) in particle diameters; fully periodic
+  cell_dp: 3              # fluid cell edge in particle diameters
+
+schedule:               # times in units of tau_p^St of each case
+  warmup_tau: 0.2         # to statistical steady state (the paper: 10)
+  snapshot_every_tau: 0.1 # (the paper: 1)
+  snapshots: 3            # (the paper: 20)
+
+backend: dpmfoam        # dpmfoam | mppic | cfdem
+
+solver:
+  tasks: 1                  # MPI ranks per case
+  interpolation: cell       # gas velocity at particles: cell | cellPoint
+  cfl: 0.3                  # fluid Courant number at the expected gas speed
+  collision_resolution_steps: 12
+  impact_speed_vt: 2.0      # expected impact speed, in terminal velocities
+  write_format: ascii
+  seed: 1                   # initial particle positions
+
+analysis:
+  filter_cells: [3, 5, 7]   # box filter widths in cells (odd); Delta_f = n * cell
+  parcel_sizes: [1, 8, 27]  # particles per parcel, n_p
+  mapping: kernel           # particle data to cells: kernel | trilinear
+  directions: [z]
+  phi_bin_width: 0.02
+  phi_bin_max: 0.64
+  phi_max: 0.587            # Parmentier phi_max
+  min_bin_count: 30         # bins with fewer samples are flagged
+  min_slip: 1.0e-6          # |filtered slip| below this [m/s]: sample counted, excluded from sum_num

@@ -1,0 +1,89 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: coarsedrag configuration
+type: object
+additionalProperties: false
+required: [scene, material, cases, domain, schedule, backend, solver, analysis]
+properties:
+  scene:
+    type: string
+    pattern: "^[A-Za-z0-9_-]+$"
+    description: name of the scene; results go to results/<scene>/
+  material:
+    type: object
+    additionalProperties: false
+    required: [rho_p, rho_g, mu_g, gravity, young, poisson, restitution, friction]
+    properties:
+      rho_p: {type: number, exclusiveMinimum: 0}
+      rho_g: {type: number, exclusiveMinimum: 0}
+      mu_g: {type: number, exclusiveMinimum: 0}
+      gravity: {type: number, exclusiveMinimum: 0}
+      young: {type: number, exclusiveMinimum: 0}
+      poisson: {type: number, minimum: 0, exclusiveMaximum: 0.5}
+      restitution: {type: number, exclusiveMinimum: 0, maximum: 1}
+      friction: {type: number, minimum: 0}
+  cases:
+    type: array
+    minItems: 1
+    items:
+      type: object
+      additionalProperties: false
+      required: [d_p, phi]
+      properties:
+        d_p: {type: number, exclusiveMinimum: 0, description: "particle diameter, m"}
+        phi: {type: number, exclusiveMinimum: 0, description: domain-averaged solid fraction}
+  domain:
+    type: object
+    additionalProperties: false
+    required: [size_dp, cell_dp]
+    properties:
+      size_dp:
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 3
+        maxItems: 3
+      cell_dp: {type: number, exclusiveMinimum: 0}
+  schedule:
+    type: object
+    additionalProperties: false
+    required: [warmup_tau, snapshot_every_tau, snapshots]
+    properties:
+      warmup_tau: {type: number, minimum: 0}
+      snapshot_every_tau: {type: number, exclusiveMinimum: 0}
+      snapshots: {type: integer, minimum: 1}
+  backend:
+    enum: [dpmfoam, mppic, cfdem]
+  solver:
+    type: object
+    additionalProperties: false
+    properties:
+      tasks: {type: integer, minimum: 1, default: 1}
+      interpolation: {enum: [cell, cellPoint], default: cell}
+      cfl: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.3}
+      collision_resolution_steps: {type: integer, minimum: 5, default: 12}
+      impact_speed_vt: {type: number, exclusiveMinimum: 0, default: 2.0}
+      write_format: {enum: [ascii, binary], default: ascii}
+      seed: {type: integer, minimum: 0, default: 1}
+  analysis:
+    type: object
+    additionalProperties: false
+    required: [filter_cells]
+    properties:
+      filter_cells:
+        type: array
+        minItems: 1
+        items: {type: integer, minimum: 1}
+      parcel_sizes:
+        type: array
+        items: {type: integer, minimum: 1}
+        default: [1]
+      mapping: {enum: [kernel, trilinear], default: kernel}
+      directions:
+        type: array
+        minItems: 1
+        items: {enum: [x, y, z]}
+        default: [z]
+      phi_bin_width: {type: number, exclusiveMinimum: 0, default: 0.02}
+      phi_bin_max: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.64}
+      phi_max: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.587}
+      min_bin_count: {type: integer, minimum: 1, default: 30}
+      min_slip: {type: number, minimum: 0, default: 1.0e-6}

@@ -1,0 +1,18 @@
+# Cluster profile: snakemake --profile profiles/slurm  (needs snakemake-executor-plugin-slurm)
+# Site settings (account, partition, modules or container) go in a profile of your own that
+# extends this one; see profiles/slurm/README.md. Do not edit the rules for them.
+executor: slurm
+jobs: 200
+printshellcmds: true
+show-failed-logs: true
+rerun-incomplete: true
+latency-wait: 60
+retries: 1
+default-resources:
+  runtime: 30
+  mem_mb_per_cpu: 2000
+  cpus_per_task: 1
+set-resources:
+  run_solver:
+    mpi: srun
+    cpus_per_task: 1

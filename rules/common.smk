@@ -1,0 +1,67 @@
+from pathlib import Path
+
+from snakemake.utils import validate as schema_validate
+
+from coarsedrag import config as cdconfig
+
+try:
+    config = cdconfig.validate(
+        config, source="configuration (config/config.yaml + scene)"
+    )
+except cdconfig.ConfigError as error:
+    raise WorkflowError(str(error)) from None
+schema_validate(config, "../config/schema.yaml")
+
+SCENE = config["scene"]
+RES = f"results/{SCENE}"
+LOGS = f"{RES}/logs"
+CASES = {case.name: case for case in cdconfig.cases(config)}
+SNAPSHOTS = [f"{k:03d}" for k in range(1, config["schedule"]["snapshots"] + 1)]
+
+
+wildcard_constraints:
+    case=r"d[0-9.]+_phi[0-9.]+",
+    k=r"[0-9]{3}",
+
+
+def get_case_templates():
+    return expand(f"{RES}/cases/{{case}}", case=CASES)
+
+
+def get_runs():
+    return expand(f"{RES}/simulate/{{case}}.json", case=CASES)
+
+
+def get_snapshots(wildcards=None):
+    cases = [wildcards.case] if wildcards is not None else CASES
+    return expand(f"{RES}/snapshots/{{case}}/{{k}}.h5", case=cases, k=SNAPSHOTS)
+
+
+def get_snapshot_tables(wildcards):
+    return expand(
+        f"{RES}/corrections/{{case}}/{{k}}.parquet", case=wildcards.case, k=SNAPSHOTS
+    )
+
+
+def get_case_tables():
+    return expand(f"{RES}/corrections/{{case}}.parquet", case=CASES)
+
+
+def get_figures():
+    return expand(
+        f"{RES}/figures/{{case}}_{{method}}.png",
+        case=CASES,
+        method=["eulerian", "lagrangian"],
+    )
+
+
+def get_final_outputs():
+    return [f"{RES}/report.html"]
+
+
+def get_rundir(wildcards):
+    return f"{RES}/runs/{wildcards.case}"
+
+
+def solver_tasks(wildcards):
+    return config["solver"]["tasks"]

@@ -1,0 +1,33 @@
+rule filter_snapshot:
+    input:
+        f"{RES}/snapshots/{{case}}/{{k}}.h5",
+    output:
+        f"{RES}/corrections/{{case}}/{{k}}.parquet",
+    conda:
+        "../envs/analysis.yaml"
+    log:
+        f"{LOGS}/corrections/{{case}}/{{k}}.log",
+    benchmark:
+        f"{RES}/benchmarks/corrections/{{case}}/{{k}}.tsv"
+    params:
+        analysis=config["analysis"],
+    script:
+        "../scripts/filter_snapshot.py"
+
+
+rule aggregate_case:
+    input:
+        get_snapshot_tables,
+    output:
+        f"{RES}/corrections/{{case}}.parquet",
+    conda:
+        "../envs/analysis.yaml"
+    log:
+        f"{LOGS}/corrections/{{case}}.log",
+    script:
+        "../scripts/aggregate_case.py"
+
+
+rule corrections:
+    input:
+        get_case_tables(),

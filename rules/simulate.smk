@@ -1,0 +1,25 @@
+rule run_solver:
+    input:
+        f"{RES}/cases/{{case}}",
+    output:
+        f"{RES}/simulate/{{case}}.json",
+    conda:
+        "../envs/solver.yaml"
+    log:
+        f"{LOGS}/simulate/{{case}}.log",
+    benchmark:
+        f"{RES}/benchmarks/simulate/{{case}}.tsv"
+    threads: 1
+    resources:
+        mpi="mpirun",
+        tasks=solver_tasks,
+        cpus_per_task=1,
+    params:
+        rundir=get_rundir,
+    script:
+        "../scripts/run_solver.py"
+
+
+rule simulate:
+    input:
+        get_runs(),

@@ -1,0 +1,19 @@
+rule convert_snapshot:
+    input:
+        f"{RES}/simulate/{{case}}.json",
+    output:
+        f"{RES}/snapshots/{{case}}/{{k}}.h5",
+    conda:
+        "../envs/analysis.yaml"
+    log:
+        f"{LOGS}/snapshots/{{case}}/{{k}}.log",
+    params:
+        rundir=get_rundir,
+        scene=SCENE,
+    script:
+        "../scripts/convert_snapshot.py"
+
+
+rule snapshots:
+    input:
+        get_snapshots(),

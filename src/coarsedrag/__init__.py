@@ -1,0 +1,3 @@
+"""coarsedrag: filtered drag corrections from fine CFD-DEM of periodic fluidized suspensions."""
+
+__version__ = "0.1.0"

@@ -1,0 +1,130 @@
+"""Binning filtered samples by filtered solid fraction into the additive table.
+
+One row per (method, direction, filter width, n_p, phi bin). Every column but the
+keys is a sum, so tables of snapshots, cases and cluster jobs combine by
+:func:`combine` (group and add). The rule for awkward samples, stated once:
+
+* ``phi_f < phi_empty`` (no solids under the filter): counted in ``n_empty``, in no
+  other sum (the drag law is zero there and the coefficient undefined);
+* ``|slip| < min_slip``: counted in ``count`` and ``n_small_slip``, kept in the
+  force sums (where it is well defined), left out of ``sum_num``/``sum_den``
+  (the coefficient ``force/slip`` is not);
+* a sample with ``phi_f`` at or above the last edge goes to the last bin.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+import pandas as pd
+
+from .coarsening import Samples
+
+KEYS = ["method", "direction", "filter_cells", "filter_dp", "n_p", "phi_lo", "phi_hi"]
+SUMS = [
+    "count",
+    "n_used",
+    "n_small_slip",
+    "n_empty",
+    "sum_phi",
+    "sum_num",
+    "sum_den",
+    "sum_num2",
+    "sum_den2",
+    "sum_numden",
+    "sum_force",
+    "sum_model_force",
+    "sum_force2",
+    "sum_model_force2",
+    "sum_force_model",
+]
+PHI_EMPTY = 1e-10
+
+
+def bin_edges(width: float, top: float) -> np.ndarray:
+    n = int(round(top / width))
+    return np.linspace(0.0, n * width, n + 1)
+
+
+def bin_samples(
+    samples: Samples,
+    edges: np.ndarray,
+    cell_dp: float,
+    min_slip: float = 1e-6,
+) -> pd.DataFrame:
+    """The additive table of one method and width (all directions in ``samples``)."""
+    nb = len(edges) - 1
+    phi = samples.phi_f
+    empty = phi < PHI_EMPTY
+    b = np.clip(np.searchsorted(edges, phi, side="right") - 1, 0, nb - 1)
+    rows = []
+    for d, force in samples.force.items():
+        slip = samples.slip[d]
+        model_force = samples.beta_model * slip
+        small = (np.abs(slip) < min_slip) & ~empty
+        used = ~empty & ~small
+        with np.errstate(divide="ignore", invalid="ignore"):
+            num = np.where(used, force / np.where(used, slip, 1.0), 0.0)
+        den = np.where(used, samples.beta_model, 0.0)
+        live = ~empty
+        f = np.where(live, force, 0.0)
+        mf = np.where(live, model_force, 0.0)
+
+        def s(values: np.ndarray, bins: np.ndarray = b) -> np.ndarray:
+            return np.bincount(bins, weights=values, minlength=nb)
+
+        table = {
+            "count": s(live.astype(float)),
+            "n_used": s(used.astype(float)),
+            "n_small_slip": s(small.astype(float)),
+            "n_empty": s(empty.astype(float)),
+            "sum_phi": s(np.where(live, phi, 0.0)),
+            "sum_num": s(num),
+            "sum_den": s(den),
+            "sum_num2": s(num * num),
+            "sum_den2": s(den * den),
+            "sum_numden": s(num * den),
+            "sum_force": s(f),
+            "sum_model_force": s(mf),
+            "sum_force2": s(f * f),
+            "sum_model_force2": s(mf * mf),
+            "sum_force_model": s(f * mf),
+        }
+        frame = pd.DataFrame(table)
+        frame.insert(0, "phi_hi", edges[1:])
+        frame.insert(0, "phi_lo", edges[:-1])
+        frame.insert(0, "n_p", samples.n_p)
+        frame.insert(0, "filter_dp", samples.filter_cells * cell_dp)
+        frame.insert(0, "filter_cells", samples.filter_cells)
+        frame.insert(0, "direction", d)
+        frame.insert(0, "method", samples.method)
+        rows.append(frame)
+    out = pd.concat(rows, ignore_index=True)
+    for c in ("count", "n_used", "n_small_slip", "n_empty"):
+        out[c] = out[c].round().astype(np.int64)
+    return out
+
+
+def combine(tables: Iterable[pd.DataFrame]) -> pd.DataFrame:
+    """Add binned tables (snapshots, cases, jobs) row by row."""
+    frames = [t for t in tables]
+    if not frames:
+        raise ValueError("no tables to combine")
+    all_rows = pd.concat(frames, ignore_index=True)
+    return all_rows.groupby(KEYS, as_index=False, sort=True)[SUMS].sum()
+
+
+def corrections(table: pd.DataFrame, min_count: int = 1) -> pd.DataFrame:
+    """Normalised corrections of each bin: ``ratio`` = sum_num / sum_den (the paper's), and
+    ``force_ratio`` = sum_force / sum_model_force; ``reliable`` is False for bins with fewer
+    than ``min_count`` used samples (plot them greyed, or not at all)."""
+    out = table.copy()
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out["ratio"] = np.where(out["sum_den"] > 0, out["sum_num"] / out["sum_den"], np.nan)
+        out["force_ratio"] = np.where(
+            out["sum_model_force"] != 0, out["sum_force"] / out["sum_model_force"], np.nan
+        )
+        out["phi_mean"] = np.where(out["count"] > 0, out["sum_phi"] / out["count"], np.nan)
+    out["reliable"] = out["n_used"] >= min_count
+    return out

@@ -1,0 +1,352 @@
+"""OpenFOAM v1912 DPMFoam case of one (d_p, <phi>): a fully periodic fluidized box.
+
+The box is all-cyclic. fvOptions are ignored by DPMFoam in v1912, so the mean
+pressure gradient that carries the mixture weight is a ``fixedJump`` of the
+kinematic pressure across the z pair (negative on zmin drives the gas up);
+``p`` in the case is therefore the periodic part plus a jump, and the reader
+removes the jump. Particles: Wen & Yu drag, gravity (with gas buoyancy), Hertz
+contacts with Tsuji damping chosen for the configured restitution.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import foamdict, physics
+from ..config import Case
+from .plan import Plan
+
+CLOUD = "kinematicCloud"
+
+
+def pressure_jump(case: Case) -> float:
+    """Kinematic pressure jump [m^2/s^2] across the z-periodic pair carrying the mixture weight.
+
+    W L_z / rho_g with W = rho_bar |g| (method.md section 2); negative on zmin.
+    """
+    m = case.material
+    rho_bar = physics.mixture_density(case.phi, m.rho_p, m.rho_g)
+    return -rho_bar * m.gravity * case.lengths[2] / m.rho_g
+
+
+def _block_mesh(case: Case) -> dict[str, Any]:
+    lx, ly, lz = case.lengths
+    nx, ny, nz = case.shape
+    verts = [
+        (0, 0, 0),
+        (lx, 0, 0),
+        (lx, ly, 0),
+        (0, ly, 0),
+        (0, 0, lz),
+        (lx, 0, lz),
+        (lx, ly, lz),
+        (0, ly, lz),
+    ]
+    faces = {
+        "xmin": "((0 4 7 3))",
+        "xmax": "((1 2 6 5))",
+        "ymin": "((0 1 5 4))",
+        "ymax": "((3 7 6 2))",
+        "zmin": "((0 3 2 1))",
+        "zmax": "((4 5 6 7))",
+    }
+    boundary = {}
+    for lo, hi in (("xmin", "xmax"), ("ymin", "ymax"), ("zmin", "zmax")):
+        for a, b in ((lo, hi), (hi, lo)):
+            boundary[a] = {"type": "cyclic", "neighbourPatch": b, "faces": faces[a]}
+    return {
+        "convertToMeters": 1.0,
+        "vertices": [tuple(v) for v in verts],
+        "blocks": f"(hex (0 1 2 3 4 5 6 7) ({nx} {ny} {nz}) simpleGrading (1 1 1))",
+        "edges": "()",
+        "boundary": boundary,
+        "mergePatchPairs": "()",
+    }
+
+
+def _boundary_list(block: Mapping[str, Any]) -> str:
+    parts = []
+    for name, patch in block["boundary"].items():
+        parts.append(
+            f"    {name} {{ type {patch['type']}; neighbourPatch {patch['neighbourPatch']}; "
+            f"faces {patch['faces']}; }}"
+        )
+    return "(\n" + "\n".join(parts) + "\n)"
+
+
+def _control_dict(
+    case: Case, plan: Plan, cfg: Mapping[str, Any], application: str
+) -> dict[str, Any]:
+    return {
+        "application": application,
+        "startFrom": "latestTime",
+        "startTime": 0,
+        "stopAt": "endTime",
+        "endTime": plan.end_time,
+        "deltaT": plan.dt,
+        "writeControl": "timeStep",
+        "writeInterval": plan.steps_per_snapshot,
+        "purgeWrite": 0,
+        "writeFormat": cfg["solver"]["write_format"],
+        "writePrecision": 12,
+        "writeCompression": "off",
+        "timeFormat": "general",
+        "timePrecision": 12,
+        "runTimeModifiable": False,
+        "adjustTimeStep": False,
+        "functions": {
+            "gasMean": {
+                "type": "volFieldValue",
+                "libs": '("libfieldFunctionObjects.so")',
+                "fields": ["U.air", "alpha.air"],
+                "operation": "volAverage",
+                "regionType": "all",
+                "writeFields": False,
+                "writeControl": "timeStep",
+                "writeInterval": 1,
+                "log": False,
+            },
+        },
+    }
+
+
+def _fv_schemes() -> dict[str, Any]:
+    return {
+        "ddtSchemes": {"default": "Euler"},
+        "gradSchemes": {"default": "Gauss linear"},
+        "divSchemes": {
+            "default": "none",
+            "div(alphaPhi.air,U.air)": "Gauss linearUpwindV unlimited",
+            "div(((alpha.air*nuEff.air)*dev2(T(grad(U.air)))))": "Gauss linear",
+            "div(phiGByA,kinematicCloud:alpha)": "Gauss linear",
+        },
+        "laplacianSchemes": {"default": "Gauss linear corrected"},
+        "interpolationSchemes": {"default": "linear"},
+        "snGradSchemes": {"default": "corrected"},
+    }
+
+
+def _fv_solution() -> dict[str, Any]:
+    gamg = {"solver": "GAMG", "smoother": "GaussSeidel", "tolerance": 1e-8}
+    smooth = {"solver": "smoothSolver", "smoother": "symGaussSeidel", "tolerance": 1e-8}
+    return {
+        "solvers": {
+            '"(p|kinematicCloud:alpha)"': {**gamg, "relTol": 0.01},
+            '"(p|kinematicCloud:alpha)Final"': {**gamg, "relTol": 0},
+            "U.air": {**smooth, "relTol": 0.1},
+            "U.airFinal": {**smooth, "relTol": 0},
+        },
+        "PIMPLE": {
+            "nOuterCorrectors": 1,
+            "nCorrectors": 2,
+            "momentumPredictor": True,
+            "nNonOrthogonalCorrectors": 0,
+            "pRefCell": 0,
+            "pRefValue": 0,
+        },
+        "relaxationFactors": {},
+    }
+
+
+def _cloud_properties(case: Case, cfg: Mapping[str, Any], collisions: bool) -> dict[str, Any]:
+    m = case.material
+    solver = cfg["solver"]
+    props: dict[str, Any] = {
+        "solution": {
+            "active": True,
+            "coupled": True,
+            "transient": True,
+            "cellValueSourceCorrection": False,
+            "maxCo": 0.3,
+            "interpolationSchemes": {
+                "rho.air": "cell",
+                "U.air": solver["interpolation"],
+                "mu.air": "cell",
+                "alpha.air": "cell",
+            },
+            "averagingMethod": "dual",
+            "integrationSchemes": {"U": "Euler"},
+            "sourceTerms": {"schemes": {"U": "semiImplicit 1"}},
+        },
+        "constantProperties": {
+            "parcelTypeId": 1,
+            "rhoMin": 1e-15,
+            "minParcelMass": 1e-15,
+            "rho0": m.rho_p,
+            "youngsModulus": m.young,
+            "poissonsRatio": m.poisson,
+            "constantVolume": False,
+            "alphaMax": 0.99,
+        },
+        "subModels": {
+            "particleForces": {"WenYuDrag": {"alphac": "alpha.air"}, "gravity": None},
+            "injectionModels": {
+                "packed": {
+                    "type": "manualInjection",
+                    "massTotal": 0,
+                    "parcelBasisType": "fixed",
+                    "nParticle": 1,
+                    "SOI": 0,
+                    "positionsFile": foamdict.Quoted(f"{CLOUD}Positions"),
+                    "U0": (0, 0, 0),
+                    "sizeDistribution": {
+                        "type": "fixedValue",
+                        "fixedValueDistribution": {"value": case.d_p},
+                    },
+                }
+            },
+            "dispersionModel": "none",
+            "patchInteractionModel": "none",
+            "heatTransferModel": "none",
+            "surfaceFilmModel": "none",
+            "stochasticCollisionModel": "none",
+            "radiation": "off",
+        },
+        "cloudFunctions": {},
+    }
+    sub = props["subModels"]
+    if collisions:
+        alpha = physics.tsuji_alpha(m.restitution)
+        spring = {
+            "useEquivalentSize": False,
+            "alpha": alpha,
+            "b": 1.5,
+            "mu": m.friction,
+            "cohesionEnergyDensity": 0,
+            "collisionResolutionSteps": solver["collision_resolution_steps"],
+        }
+        sub["collisionModel"] = "pairCollision"
+        sub["pairCollisionCoeffs"] = {
+            "maxInteractionDistance": case.d_p,
+            "writeReferredParticleCloud": False,
+            "pairModel": "pairSpringSliderDashpot",
+            "pairSpringSliderDashpotCoeffs": spring,
+            "wallModel": "wallSpringSliderDashpot",
+            "wallSpringSliderDashpotCoeffs": {
+                **spring,
+                "youngsModulus": m.young,
+                "poissonsRatio": m.poisson,
+            },
+            "U": "U.air",
+        }
+        sub["packingModel"] = "none"
+        sub["dampingModel"] = "none"
+        sub["isotropyModel"] = "none"
+    else:
+        sub["collisionModel"] = "none"
+        sub["packingModel"] = "implicit"
+        sub["implicitCoeffs"] = {
+            "alphaMin": 0.0001,
+            "rhoMin": 1.0,
+            "applyLimiting": True,
+            "applyGravity": False,
+            "particleStressModel": {
+                "type": "HarrisCrighton",
+                "alphaPacked": 0.6,
+                "pSolid": 10.0,
+                "beta": 2.0,
+                "eps": 1.0e-7,
+            },
+        }
+        sub["dampingModel"] = "none"
+        sub["isotropyModel"] = "none"
+    return props
+
+
+def _fields(case: Case) -> tuple[dict[str, Any], dict[str, Any]]:
+    cyc = {"type": "cyclic"}
+    names = ("xmin", "xmax", "ymin", "ymax")
+    u = {
+        "dimensions": "[0 1 -1 0 0 0 0]",
+        "internalField": "uniform (0 0 0)",
+        "boundaryField": {n: cyc for n in (*names, "zmin", "zmax")},
+    }
+    p = {
+        "dimensions": "[0 2 -2 0 0 0 0]",
+        "internalField": "uniform 0",
+        "boundaryField": {
+            **{n: cyc for n in names},
+            "zmin": {
+                "type": "fixedJump",
+                "patchType": "cyclic",
+                "jump": f"uniform {pressure_jump(case):.12g}",
+                "value": "uniform 0",
+            },
+            "zmax": {"type": "fixedJump", "patchType": "cyclic", "value": "uniform 0"},
+        },
+    }
+    return u, p
+
+
+def write_case(
+    case: Case,
+    cfg: Mapping[str, Any],
+    plan: Plan,
+    directory: Path,
+    positions: np.ndarray,
+    *,
+    collisions: bool = True,
+) -> Path:
+    """Write a complete, runnable DPMFoam (or MPPICFoam when ``collisions`` is False) case."""
+    application = "DPMFoam" if collisions else "MPPICFoam"
+    m = case.material
+    d = Path(directory)
+    block = _block_mesh(case)
+    body = foamdict.dumps({k: v for k, v in block.items() if k != "boundary"}, "blockMeshDict")
+    (d / "system").mkdir(parents=True, exist_ok=True)
+    (d / "system" / "blockMeshDict").write_text(body + f"boundary\n{_boundary_list(block)};\n")
+    foamdict.write(d / "system" / "controlDict", _control_dict(case, plan, cfg, application))
+    foamdict.write(d / "system" / "fvSchemes", _fv_schemes())
+    foamdict.write(d / "system" / "fvSolution", _fv_solution())
+    tasks = int(cfg["solver"]["tasks"])
+    foamdict.write(
+        d / "system" / "decomposeParDict",
+        {
+            "numberOfSubdomains": tasks,
+            "method": "scotch" if tasks > 1 else "simple",
+            "simpleCoeffs": {"n": (1, 1, 1)},
+        },
+    )
+    foamdict.write(
+        d / "constant" / "g",
+        {"dimensions": "[0 1 -2 0 0 0 0]", "value": (0.0, 0.0, -m.gravity)},
+        cls="uniformDimensionedVectorField",
+    )
+    foamdict.write(
+        d / "constant" / "transportProperties",
+        {
+            "continuousPhase": "air",
+            "rho.air": m.rho_g,
+            "transportModel": "Newtonian",
+            "nu": m.mu_g / m.rho_g,
+        },
+    )
+    foamdict.write(d / "constant" / "turbulenceProperties.air", {"simulationType": "laminar"})
+    foamdict.write(d / "constant" / f"{CLOUD}Properties", _cloud_properties(case, cfg, collisions))
+    foamdict.write_vector_field(d / "constant" / f"{CLOUD}Positions", positions)
+    u, p = _fields(case)
+    foamdict.write(d / "0" / "U.air", u, cls="volVectorField")
+    foamdict.write(d / "0" / "p", p, cls="volScalarField")
+    meta = {
+        "case": case.name,
+        "application": application,
+        "d_p": case.d_p,
+        "phi": case.phi,
+        "n_particles": int(len(positions)),
+        "shape": case.shape,
+        "lengths": case.lengths,
+        "dt": plan.dt,
+        "snapshot_times": plan.snapshot_times,
+        "snapshot_steps": plan.snapshot_steps,
+        "pressure_jump": pressure_jump(case),
+        "tsuji_alpha": physics.tsuji_alpha(m.restitution) if collisions else None,
+        "plan": list(plan.reasons),
+        "material": {k: getattr(m, k) for k in m.__dataclass_fields__},
+    }
+    (d / "coarsedrag.json").write_text(json.dumps(meta, indent=2))
+    return d

@@ -1,0 +1,120 @@
+"""Time steps and write schedule of a case, chosen from the physics.
+
+* Fluid step: the Courant limit ``cfl dx / U`` at the expected gas speed
+  ``U = impact_speed_vt v_t``, and a tenth of the particle relaxation time in the
+  densest expected packing; then shrunk so that a whole number of steps fits one
+  snapshot interval.
+* Collisions: the Hertz contact time at the expected impact speed, resolved by
+  ``collision_resolution_steps`` sub-steps (DPMFoam sub-cycles adaptively; the plan
+  reports the expected number of sub-cycles per fluid step).
+* Schedule: the warm-up is rounded up to whole snapshot intervals; snapshot k
+  (1-based) is written at step ``(warmup_intervals + k) * steps_per_snapshot``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from .. import physics
+from ..config import Case
+
+
+class UnstableStepError(ValueError):
+    pass
+
+
+@dataclass(frozen=True)
+class Plan:
+    dt: float
+    steps_per_snapshot: int
+    warmup_intervals: int
+    snapshots: int
+    contact_time: float
+    collision_step: float
+    reasons: tuple[str, ...]
+
+    @property
+    def snapshot_steps(self) -> list[int]:
+        return [
+            (self.warmup_intervals + k) * self.steps_per_snapshot
+            for k in range(1, self.snapshots + 1)
+        ]
+
+    @property
+    def snapshot_times(self) -> list[float]:
+        return [s * self.dt for s in self.snapshot_steps]
+
+    @property
+    def end_time(self) -> float:
+        return self.snapshot_times[-1]
+
+    @property
+    def total_steps(self) -> int:
+        return self.snapshot_steps[-1]
+
+    @property
+    def subcycles(self) -> int:
+        return max(1, math.ceil(self.dt / self.collision_step))
+
+    def describe(self) -> str:
+        return "\n".join(self.reasons)
+
+
+def plan_case(case: Case, cfg: Mapping[str, Any], *, dt: float | None = None) -> Plan:
+    """The time step and schedule of ``case``; ``dt`` forces a step (checked, not trusted)."""
+    solver = cfg["solver"]
+    sched = cfg["schedule"]
+    mat = case.material
+    u_ref = solver["impact_speed_vt"] * case.v_t
+    dx = case.cell_size
+    dt_cfl = solver["cfl"] * dx / u_ref
+    eps_dense = 1.0 - min(0.6, 2.0 * case.phi)
+    tau_dense = case.tau_p * eps_dense**3.65
+    dt_relax = 0.1 * tau_dense
+    dt_max = min(dt_cfl, dt_relax)
+    interval = sched["snapshot_every_tau"] * case.tau_p
+    reasons = [
+        f"case {case.name}: tau_p = {case.tau_p:.4g} s, v_t = {case.v_t:.4g} m/s, "
+        f"Fr_p = {case.froude:.4g}, {case.n_particles} particles",
+        f"fluid step limit from CFL {solver['cfl']} at U = {u_ref:.3g} m/s, dx = {dx:.3g} m: "
+        f"{dt_cfl:.3g} s",
+        f"fluid step limit from relaxation (0.1 tau_p eps^3.65 at phi = {1 - eps_dense:.2f}): "
+        f"{dt_relax:.3g} s",
+    ]
+    if dt is None:
+        steps = max(1, math.ceil(interval / dt_max * (1.0 - 1e-12)))
+        dt = interval / steps
+        reasons.append(f"chosen dt = {dt:.4g} s ({steps} steps per snapshot interval)")
+    else:
+        cfl = dt * u_ref / dx
+        if cfl > 1.0 or dt > tau_dense:
+            raise UnstableStepError(
+                f"case {case.name}: dt = {dt:.3g} s is unstable: Courant number {cfl:.2f} "
+                f"at U = {u_ref:.3g} m/s (must be <= 1) and dt/tau = {dt / tau_dense:.2f} "
+                f"in the densest expected packing (must be <= 1); use dt <= "
+                f"{min(dx / u_ref, tau_dense):.3g} s"
+            )
+        steps = max(1, round(interval / dt))
+        reasons.append(f"forced dt = {dt:.4g} s (Courant {cfl:.2f})")
+    t_c = physics.hertz_contact_time(case.d_p, mat, u_ref)
+    dt_c = t_c / solver["collision_resolution_steps"]
+    warm = math.ceil(sched["warmup_tau"] / sched["snapshot_every_tau"] - 1e-9)
+    reasons.append(
+        f"Hertz contact time at {u_ref:.3g} m/s: {t_c:.3g} s; collision sub-step "
+        f"{dt_c:.3g} s ({solver['collision_resolution_steps']} per contact), about "
+        f"{max(1, math.ceil(dt / dt_c))} sub-cycles per fluid step"
+    )
+    plan = Plan(dt, steps, warm, int(sched["snapshots"]), t_c, dt_c, tuple(reasons))
+    plan = Plan(**{**plan.__dict__, "reasons": (*reasons, _schedule_line(plan))})
+    return plan
+
+
+def _schedule_line(plan: Plan) -> str:
+    return (
+        f"schedule: warm-up {plan.warmup_intervals} intervals, then {plan.snapshots} snapshots "
+        f"every {plan.steps_per_snapshot} steps; end time {plan.end_time:.6g} s "
+        f"({plan.total_steps} steps)"
+    )

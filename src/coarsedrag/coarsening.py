@@ -1,0 +1,140 @@
+"""Filtered drag coefficients of one snapshot (method.md section 4).
+
+Each method returns, per sample (a cell for ``eulerian``, a particle for
+``lagrangian``) and per direction, the filtered solid fraction ``phi_f``, the
+filtered drag force component ``force`` (the right-hand side of the method's
+equation), the filtered slip component ``slip`` and the Wen & Yu coefficient at
+the filtered quantities ``beta_model``. The filtered coefficient is
+``force / slip``; binning (:mod:`coarsedrag.binning`) applies the near-zero-slip
+rule.
+
+Conventions: the Eulerian coefficient is per unit mixture volume (Wen & Yu
+volume form); the Lagrangian one per particle (particle form). The mean-gradient
+part of the gas pressure cancels exactly from both (it is linear, so
+``-<phi dp> + phi_f d<p>`` vanishes for it): the periodic p'' of the snapshot is
+enough.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from . import filtering, physics
+from .snapshot import Snapshot
+
+FloatArray = NDArray[np.float64]
+AXES = {"x": 0, "y": 1, "z": 2}
+
+
+@dataclass
+class Samples:
+    method: str
+    filter_cells: int
+    n_p: int
+    phi_f: FloatArray
+    force: dict[str, FloatArray]
+    slip: dict[str, FloatArray]
+    beta_model: FloatArray
+
+
+@dataclass
+class GridState:
+    """Particle data mapped to the grid, shared by every filter width."""
+
+    phi: FloatArray
+    u_s: FloatArray
+    u_g: FloatArray
+    p_g: FloatArray
+    grad_p: FloatArray
+    beta: FloatArray
+    spacing: FloatArray
+
+
+def grid_state(snap: Snapshot, mapping: filtering.Mapping = "kernel") -> GridState:
+    """Solid fraction and particle velocity mapped to cells, Wen & Yu per cell."""
+    v_cell = float(np.prod(snap.spacing))
+    vp = snap.particle_volume
+    vols = np.full(snap.n_particles, vp)
+    phi = filtering.map_to_grid(snap.x, vols, snap.shape, snap.spacing, mapping) / v_cell
+    mom = filtering.map_to_grid(snap.x, vp * snap.v, snap.shape, snap.spacing, mapping) / v_cell
+    safe = np.where(phi > 0, phi, 1.0)[..., None]
+    u_s = np.where(phi[..., None] > 0, mom / safe, 0.0)
+    slip = np.linalg.norm(snap.u_g - u_s, axis=-1)
+    beta = physics.wen_yu_beta_volume(phi, slip, snap.d_p, snap.rho_g, snap.mu_g)
+    grad_p = filtering.gradient(snap.p_g, snap.spacing)
+    return GridState(phi, u_s, snap.u_g, snap.p_g, grad_p, beta, np.asarray(snap.spacing))
+
+
+def eulerian(
+    snap: Snapshot,
+    width: int,
+    directions: tuple[str, ...] = ("z",),
+    state: GridState | None = None,
+    mapping: filtering.Mapping = "kernel",
+) -> Samples:
+    """Filtered two-fluid drag per cell:
+    beta_f (u~_g - u~_s) = <beta (u_g - u_s)>_G - <phi dp>_G + phi_f d<p>_G."""
+    st = state or grid_state(snap, mapping)
+    _, ug_f = filtering.favre_filter(1.0 - st.phi, st.u_g, width)
+    phi_f, us_f = filtering.favre_filter(st.phi, st.u_s, width)
+    grad_pf = filtering.box_filter(st.grad_p, width)  # = gradient of the filtered p
+    slip_vec = ug_f - us_f
+    force, slip = {}, {}
+    for d in directions:
+        a = AXES[d]
+        drag = filtering.box_filter(st.beta * (st.u_g[..., a] - st.u_s[..., a]), width)
+        force[d] = (
+            drag - filtering.box_filter(st.phi * st.grad_p[..., a], width) + phi_f * grad_pf[..., a]
+        ).ravel()
+        slip[d] = slip_vec[..., a].ravel()
+    beta_model = physics.wen_yu_beta_volume(
+        phi_f, np.linalg.norm(slip_vec, axis=-1), snap.d_p, snap.rho_g, snap.mu_g
+    ).ravel()
+    return Samples("eulerian", width, 1, phi_f.ravel(), force, slip, beta_model)
+
+
+def lagrangian(
+    snap: Snapshot,
+    width: int,
+    directions: tuple[str, ...] = ("z",),
+    state: GridState | None = None,
+    mapping: filtering.Mapping = "kernel",
+    resolved: Literal["cell", "trilinear"] = "trilinear",
+) -> Samples:
+    """Fluid coarsening per particle (Eq. 15):
+    beta_f (u~_g|i - v_i) = beta_i (u_g|i - v_i) - V_p dp|i + V_p d<p>|i.
+
+    Resolved gas values at the particles use ``resolved`` interpolation (the
+    solver's), filtered ones trilinear; with ``resolved='trilinear'`` a width of
+    one cell gives exactly beta_f = beta_i.
+    """
+    st = state or grid_state(snap, mapping)
+    vp = snap.particle_volume
+    _, ug_f = filtering.favre_filter(1.0 - st.phi, st.u_g, width)
+    phi_f = filtering.box_filter(st.phi, width)
+    grad_pf = filtering.box_filter(st.grad_p, width)
+    x = snap.x
+    h = snap.spacing
+    ug_i = filtering.interpolate(st.u_g, x, h, resolved)
+    phi_i = filtering.interpolate(st.phi, x, h, resolved)
+    gp_i = filtering.interpolate(st.grad_p, x, h, resolved)
+    ugf_i = filtering.interpolate(ug_f, x, h, "trilinear")
+    phif_i = filtering.interpolate(phi_f, x, h, "trilinear")
+    gpf_i = filtering.interpolate(grad_pf, x, h, "trilinear")
+    beta_i = physics.wen_yu_beta_particle(
+        phi_i, np.linalg.norm(ug_i - snap.v, axis=1), snap.d_p, snap.rho_g, snap.mu_g
+    )
+    slip_vec = ugf_i - snap.v
+    force, slip = {}, {}
+    for d in directions:
+        a = AXES[d]
+        force[d] = beta_i * (ug_i[:, a] - snap.v[:, a]) - vp * gp_i[:, a] + vp * gpf_i[:, a]
+        slip[d] = slip_vec[:, a]
+    beta_model = physics.wen_yu_beta_particle(
+        phif_i, np.linalg.norm(slip_vec, axis=1), snap.d_p, snap.rho_g, snap.mu_g
+    )
+    return Samples("lagrangian", width, 1, phif_i, force, slip, beta_model)

@@ -1,0 +1,205 @@
+"""Reading a DPMFoam / MPPICFoam case (reconstructed, ascii) into snapshot arrays.
+
+The fields are parsed directly (not through VTK): a uniform single-block blockMesh
+numbers its cells x fastest, then y, then z, so an internal field reshapes to
+``(nz, ny, nx)`` and is transposed to the contract's ``[ix, iy, iz]``. The cloud is
+read from ``lagrangian/kinematicCloud/positions`` (v1912 writes the old
+``(x y z) celli`` form next to the barycentric ``coordinates``), ``U`` and ``origId``.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..snapshot import Snapshot
+
+CLOUD = "kinematicCloud"
+
+
+class FoamReadError(ValueError):
+    """A case or field that cannot be read; the message names the file."""
+
+
+def time_directories(case: Path) -> list[tuple[float, Path]]:
+    """Written time directories (excluding 0 only if it has no cloud), sorted by time."""
+    out = []
+    for child in Path(case).iterdir():
+        if not child.is_dir():
+            continue
+        try:
+            t = float(child.name)
+        except ValueError:
+            continue
+        out.append((t, child))
+    return sorted(out)
+
+
+def nearest_time(case: Path, time: float, tolerance: float) -> Path:
+    """The time directory closest to ``time``; an error if none is within ``tolerance``."""
+    times = time_directories(case)
+    if not times:
+        raise FoamReadError(f"{case}: no time directories")
+    t, path = min(times, key=lambda tp: abs(tp[0] - time))
+    if abs(t - time) > tolerance:
+        have = ", ".join(f"{tt:.6g}" for tt, _ in times[-5:])
+        raise FoamReadError(f"{case}: no time directory at t = {time:.6g} s (latest: {have})")
+    return path
+
+
+def _body(path: Path) -> str:
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise FoamReadError(f"{path}: missing") from None
+    if "format      binary" in text[:2000] or re.search(r"format\s+binary", text[:2000]):
+        raise FoamReadError(
+            f"{path}: binary OpenFOAM files are not supported yet; set solver.write_format: ascii"
+        )
+    return text
+
+
+_LIST = re.compile(r"\n(\d+)\s*\n\(\s*\n")
+
+
+def _list_block(text: str, path: Path, after: int = 0) -> tuple[int, str]:
+    m = _LIST.search(text, after)
+    if not m:
+        raise FoamReadError(f"{path}: no list found")
+    n = int(m.group(1))
+    end = text.find("\n)", m.end() - 1)
+    if end < 0:
+        raise FoamReadError(f"{path}: list of {n} entries is not closed (truncated file?)")
+    return n, text[m.end() : end]
+
+
+def _numbers(block: str, path: Path) -> NDArray[np.float64]:
+    cleaned = block.replace("(", " ").replace(")", " ")
+    try:
+        return np.array(cleaned.split(), dtype=np.float64)
+    except ValueError as exc:
+        raise FoamReadError(f"{path}: unreadable numbers ({exc})") from None
+
+
+def read_internal_field(path: Path, n_cells: int, components: int) -> NDArray[np.float64]:
+    """``internalField`` of a volScalarField (components=1) or volVectorField (3)."""
+    text = _body(path)
+    m = re.search(r"internalField\s+uniform\s+([^;]+);", text)
+    if m:
+        vals = _numbers(m.group(1), path)
+        return np.broadcast_to(vals, (n_cells, components)).copy().squeeze()
+    start = text.find("internalField")
+    if start < 0:
+        raise FoamReadError(f"{path}: no internalField")
+    n, block = _list_block(text, path, start)
+    if n != n_cells:
+        raise FoamReadError(f"{path}: {n} values for a mesh of {n_cells} cells")
+    vals = _numbers(block, path)
+    if vals.size != n * components:
+        raise FoamReadError(f"{path}: expected {n * components} numbers, found {vals.size}")
+    return vals.reshape(n, components).squeeze()
+
+
+def to_grid(values: NDArray[np.float64], shape: tuple[int, int, int]) -> NDArray[np.float64]:
+    """Cell list in blockMesh order -> array indexed [ix, iy, iz] (C order)."""
+    nx, ny, nz = shape
+    extra = values.shape[1:]
+    grid = values.reshape((nz, ny, nx, *extra))
+    return np.ascontiguousarray(np.swapaxes(grid, 0, 2))
+
+
+@dataclass
+class CloudData:
+    x: NDArray[np.float64]
+    v: NDArray[np.float64]
+    ids: NDArray[np.int64]
+    d: NDArray[np.float64]
+
+
+def read_cloud(time_dir: Path, cloud: str = CLOUD) -> CloudData:
+    base = time_dir / "lagrangian" / cloud
+    ptext = _body(base / "positions")
+    n, block = _list_block(ptext, base / "positions")
+    # each line: (x y z) celli
+    rows = _numbers(block, base / "positions")
+    if rows.size != 4 * n:
+        raise FoamReadError(f"{base / 'positions'}: expected {n} entries of (x y z) celli")
+    x = rows.reshape(n, 4)[:, :3].copy()
+
+    def field(name: str, comps: int) -> NDArray[np.float64]:
+        text = _body(base / name)
+        m = re.search(r"\n(\d+)\{([^}]*)\}", text)
+        if m:  # uniform list: N{value}
+            vals = _numbers(m.group(2), base / name)
+            return np.broadcast_to(vals, (int(m.group(1)), comps)).copy().squeeze()
+        k, blk = _list_block(text, base / name)
+        if k != n:
+            raise FoamReadError(f"{base / name}: {k} entries for {n} particles")
+        return _numbers(blk, base / name).reshape(n, comps).squeeze()
+
+    v = field("U", 3).reshape(n, 3)
+    ids = field("origId", 1).reshape(n).astype(np.int64)
+    d = field("d", 1).reshape(n)
+    return CloudData(x=x, v=v, ids=ids, d=d)
+
+
+def case_metadata(case: Path) -> dict[str, object]:
+    path = Path(case) / "coarsedrag.json"
+    try:
+        return dict(json.loads(path.read_text()))
+    except FileNotFoundError:
+        raise FoamReadError(f"{path}: missing; was this case generated by coarsedrag?") from None
+
+
+def read_snapshot(case: Path, time: float, *, tolerance: float | None = None) -> Snapshot:
+    """The snapshot at ``time`` of a coarsedrag-generated, reconstructed case.
+
+    p is kinematic in the case and carries the mean-gradient ramp implied by the
+    fixedJump drive; the snapshot's p_g is the periodic part p'' in Pa, mean zero.
+    """
+    case = Path(case)
+    meta = case_metadata(case)
+    dt = float(meta["dt"])  # type: ignore[arg-type]
+    tdir = nearest_time(case, time, tolerance if tolerance is not None else 0.5 * dt)
+    shape = tuple(int(s) for s in meta["shape"])  # type: ignore[union-attr]
+    lengths = np.asarray(meta["lengths"], dtype=np.float64)
+    n_cells = int(np.prod(shape))
+    spacing = lengths / np.asarray(shape)
+    alpha = to_grid(read_internal_field(tdir / "alpha.air", n_cells, 1), shape)  # type: ignore[arg-type]
+    u_g = to_grid(read_internal_field(tdir / "U.air", n_cells, 3), shape)  # type: ignore[arg-type]
+    p_kin = to_grid(read_internal_field(tdir / "p", n_cells, 1), shape)  # type: ignore[arg-type]
+    mat = meta["material"]
+    assert isinstance(mat, dict)
+    rho_g = float(mat["rho_g"])
+    # remove the ramp: across the box p rises by -jump from zmax to zmin, i.e. slope jump/Lz
+    z = (np.arange(shape[2]) + 0.5) * spacing[2]
+    slope = float(meta["pressure_jump"]) / lengths[2]  # type: ignore[arg-type]
+    p_per = (p_kin - slope * z[None, None, :]) * rho_g
+    p_per -= p_per.mean()
+    cloud = read_cloud(tdir)
+    order = np.argsort(cloud.ids, kind="stable")
+    x = np.mod(cloud.x[order], lengths)
+    x[x >= lengths] = 0.0  # guard against round-up of mod at the upper face
+    return Snapshot(
+        time=float(tdir.name),
+        d_p=float(meta["d_p"]),  # type: ignore[arg-type]
+        rho_p=float(mat["rho_p"]),
+        rho_g=rho_g,
+        mu_g=float(mat["mu_g"]),
+        gravity=np.array([0.0, 0.0, -float(mat["gravity"])]),
+        origin=np.zeros(3),
+        spacing=spacing,
+        phi=1.0 - alpha,
+        u_g=u_g,
+        p_g=p_per,
+        x=x,
+        v=cloud.v[order],
+        ids=cloud.ids[order],
+        backend=str(meta["application"]),
+        source=str(tdir.resolve()),
+    )

@@ -1,0 +1,152 @@
+"""Running a generated OpenFOAM case: resume, progress, clear failure.
+
+The run directory lives outside Snakemake's declared outputs (Snakemake deletes
+outputs before a rerun), so an interrupted run resumes from its latest complete
+time: ``startFrom latestTime``. A time directory left half-written by a kill is
+moved aside to ``incomplete/`` (never deleted) before the restart.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TextIO
+
+from .readers import openfoam
+
+TIME_LINE = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
+
+
+class SolverError(RuntimeError):
+    pass
+
+
+def foam_env() -> dict[str, str]:
+    env = dict(os.environ)
+    env.setdefault("WM_PROJECT_DIR", "/usr/share/openfoam")
+    return env
+
+
+def _run(cmd: Sequence[str], cwd: Path, log: TextIO) -> None:
+    log.write(f"$ {' '.join(cmd)}\n")
+    log.flush()
+    proc = subprocess.run(cmd, cwd=cwd, stdout=log, stderr=subprocess.STDOUT, env=foam_env())
+    if proc.returncode != 0:
+        raise SolverError(f"{cmd[0]} failed in {cwd} (exit {proc.returncode}); see the log")
+
+
+def _complete(tdir: Path, n_cells: int) -> bool:
+    try:
+        for name in ("U.air", "p", "alpha.air"):
+            openfoam.read_internal_field(tdir / name, n_cells, 3 if name == "U.air" else 1)
+        openfoam.read_cloud(tdir)
+    except openfoam.FoamReadError:
+        return False
+    return True
+
+
+def prepare(template: Path, rundir: Path, log: TextIO) -> dict[str, object]:
+    """Copy the template into ``rundir`` (first run) or check it matches (resume)."""
+    meta = json.loads((template / "coarsedrag.json").read_text())
+    if rundir.exists():
+        old = json.loads((rundir / "coarsedrag.json").read_text())
+        if old != meta:
+            raise SolverError(
+                f"{rundir} holds a run of a different case set-up than {template}; "
+                "refusing to overwrite it. Move it away (or delete it) to start afresh."
+            )
+        n_cells = 1
+        for s in meta["shape"]:
+            n_cells *= int(s)
+        for t, tdir in reversed(openfoam.time_directories(rundir)):
+            if t == 0.0 or _complete(tdir, n_cells):
+                break
+            aside = rundir / "incomplete" / tdir.name
+            aside.parent.mkdir(exist_ok=True)
+            shutil.move(str(tdir), str(aside))
+            log.write(f"moved incomplete time {tdir.name} to {aside}\n")
+    else:
+        shutil.copytree(template, rundir)
+        _run(["blockMesh"], rundir, log)
+    return dict(meta)
+
+
+def _stream(cmd: Sequence[str], cwd: Path, log: TextIO, end_time: float, progress: TextIO) -> None:
+    log.write(f"$ {' '.join(cmd)}\n")
+    log.flush()
+    start = time.monotonic()
+    t0: float | None = None
+    last_report = 0.0
+    with subprocess.Popen(
+        cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=foam_env(), text=True
+    ) as proc:
+        assert proc.stdout is not None
+        for line in proc.stdout:
+            log.write(line)
+            m = TIME_LINE.match(line)
+            if not m:
+                continue
+            t = float(m.group(1))
+            t0 = t if t0 is None else t0
+            now = time.monotonic()
+            if now - last_report > 10.0 or t >= end_time * (1 - 1e-9):
+                last_report = now
+                frac = (t - t0) / max(end_time - t0, 1e-300)
+                eta = (now - start) * (1 - frac) / frac if frac > 0 else float("nan")
+                progress.write(
+                    f"[{cmd[-1] if cmd[-1] != '-parallel' else cmd[-2]}] simulated "
+                    f"{t:.5g} / {end_time:.5g} s ({100 * t / end_time:.1f} %), ETA {eta:.0f} s\n"
+                )
+                progress.flush()
+        proc.wait()
+    if proc.returncode != 0:
+        raise SolverError(
+            f"{cmd[0]} died in {cwd} (exit {proc.returncode}); the run directory is kept, "
+            "rerun the workflow to resume from the latest complete time"
+        )
+
+
+def run_case(
+    template: Path,
+    rundir: Path,
+    log_path: Path,
+    *,
+    tasks: int = 1,
+    mpi: str = "mpirun",
+    progress: TextIO = sys.stderr,
+) -> dict[str, object]:
+    """Run (or resume) the case to its end time; returns a summary of the written times."""
+    template, rundir = Path(template), Path(rundir)
+    log_path.parent.mkdir(parents=True, exist_ok=True)
+    with open(log_path, "a") as log:
+        meta = prepare(template, rundir, log)
+        app = str(meta["application"])
+        end_time = float(meta["snapshot_times"][-1])  # type: ignore[index]
+        times = openfoam.time_directories(rundir)
+        if not times or times[-1][0] < end_time * (1 - 1e-9):
+            if tasks > 1:
+                if not (rundir / "processor0").is_dir():  # else resume the decomposed run
+                    _run(["decomposePar"], rundir, log)
+                launcher = [mpi, "-np", str(tasks)]
+                if mpi.endswith("mpirun"):
+                    launcher[1:1] = ["--allow-run-as-root", "--oversubscribe"]
+                _stream([*launcher, app, "-parallel"], rundir, log, end_time, progress)
+                _run(["reconstructPar", "-newTimes"], rundir, log)
+            else:
+                _stream([app], rundir, log, end_time, progress)
+        written = [t for t, _ in openfoam.time_directories(rundir)]
+    missing = [
+        t
+        for t in meta["snapshot_times"]  # type: ignore[union-attr]
+        if not any(abs(t - w) <= 0.5 * float(meta["dt"]) for w in written)  # type: ignore[arg-type]
+    ]
+    if missing:
+        raise SolverError(f"{rundir}: the solver finished but did not write times {missing}")
+    return {"case": meta["case"], "rundir": str(rundir), "written": written, "end_time": end_time}

@@ -1,0 +1,60 @@
+"""Shared fixtures: small synthetic snapshots, solver availability."""
+
+from __future__ import annotations
+
+import os
+import shutil
+
+import numpy as np
+import pytest
+
+from coarsedrag.snapshot import Snapshot
+
+os.environ.setdefault("WM_PROJECT_DIR", "/usr/share/openfoam")
+
+
+def have_openfoam() -> bool:
+    return shutil.which("DPMFoam") is not None and shutil.which("blockMesh") is not None
+
+
+needs_openfoam = pytest.mark.skipif(not have_openfoam(), reason="OpenFOAM (DPMFoam) not installed")
+
+
+def random_snapshot(
+    seed: int = 0,
+    shape: tuple[int, int, int] = (6, 5, 7),
+    n: int = 300,
+    d_p: float = 1e-4,
+    cell_dp: float = 3.0,
+) -> Snapshot:
+    """A random but physically plausible snapshot (not a solver output)."""
+    rng = np.random.default_rng(seed)
+    spacing = np.full(3, cell_dp * d_p)
+    lengths = spacing * np.asarray(shape)
+    x = rng.random((n, 3)) * lengths
+    phi = np.clip(0.1 + 0.05 * rng.standard_normal(shape), 0.001, 0.5)
+    u_g = 0.05 * rng.standard_normal((*shape, 3))
+    u_g[..., 2] += 0.5
+    return Snapshot(
+        time=0.1,
+        d_p=d_p,
+        rho_p=1500.0,
+        rho_g=1.3,
+        mu_g=1.8e-5,
+        gravity=np.array([0.0, 0.0, -9.81]),
+        origin=np.zeros(3),
+        spacing=spacing,
+        phi=phi,
+        u_g=u_g,
+        p_g=rng.standard_normal(shape),
+        x=x,
+        v=0.05 * rng.standard_normal((n, 3)),
+        ids=np.arange(n),
+        backend="synthetic",
+        source="tests",
+    )
+
+
+@pytest.fixture
+def snap() -> Snapshot:
+    return random_snapshot()

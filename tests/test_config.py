@@ -1,0 +1,137 @@
+"""Configuration: every scene validates; every documented error is caught, all at once."""
+
+import copy
+from pathlib import Path
+
+import pytest
+
+from coarsedrag import config
+
+SCENES = sorted(p.stem for p in (config.ROOT / "config" / "scenes").glob("*.yaml"))
+
+
+@pytest.fixture
+def demo():
+    return config.load()
+
+
+@pytest.mark.parametrize("scene", SCENES)
+def test_every_scene_validates(scene):
+    cfg = config.validate(config.load(scene))
+    assert cfg["scene"] == scene
+    assert config.cases(cfg)
+
+
+def test_scenes_exist():
+    assert set(SCENES) >= {"smoke", "demo", "workstation", "paper"}
+
+
+def test_paper_scene_is_the_paper_study():
+    cfg = config.validate(config.load("paper"))
+    pairs = {(c["d_p"], c["phi"]) for c in cfg["cases"]}
+    assert pairs == {
+        (75e-6, 0.02),
+        (75e-6, 0.1),
+        (75e-6, 0.3),
+        (150e-6, 0.02),
+        (150e-6, 0.1),
+        (150e-6, 0.2),
+        (300e-6, 0.02),
+        (300e-6, 0.1),
+        (300e-6, 0.2),
+    }
+    assert cfg["domain"] == {"size_dp": [240, 240, 960], "cell_dp": 3}
+    assert cfg["schedule"] == {"warmup_tau": 10, "snapshot_every_tau": 1, "snapshots": 20}
+    case = config.cases(cfg)[0]
+    assert case.shape == (80, 80, 320)
+    assert cfg["material"] == {
+        "rho_p": 1500.0,
+        "rho_g": 1.3,
+        "mu_g": 1.8e-5,
+        "gravity": 9.81,
+        "young": 1.0e6,
+        "poisson": 0.42,
+        "restitution": 0.9,
+        "friction": 0.5,
+    }
+    # Delta_f / d_p = 9 ... 51, as in the paper
+    assert [w * 3 for w in cfg["analysis"]["filter_cells"]] == [9, 15, 21, 27, 33, 39, 45, 51]
+
+
+def _problems(cfg):
+    with pytest.raises(config.ConfigError) as info:
+        config.validate(cfg)
+    return info.value.problems, str(info.value)
+
+
+def test_phi_at_or_above_phi_max(demo):
+    demo["cases"] = [{"d_p": 75e-6, "phi": 0.6}]
+    problems, msg = _problems(demo)
+    assert any("cases.0.phi" in p and "phi_max" in p for p in problems)
+
+
+def test_even_filter_width(demo):
+    demo["analysis"]["filter_cells"] = [3, 4]
+    problems, _ = _problems(demo)
+    assert any("filter_cells.1" in p and "odd" in p for p in problems)
+
+
+def test_filter_wider_than_domain(demo):
+    demo["analysis"]["filter_cells"] = [3, 11]  # demo box is 8 cells across
+    problems, _ = _problems(demo)
+    assert any("filter_cells.1" in p and "wider than the domain" in p for p in problems)
+
+
+def test_nonpositive_diameter(demo):
+    demo["cases"] = [{"d_p": 0.0, "phi": 0.1}]
+    problems, _ = _problems(demo)
+    assert any(p.startswith("cases.0.d_p") for p in problems)
+
+
+def test_unknown_backend(demo):
+    demo["backend"] = "fluent"
+    problems, _ = _problems(demo)
+    assert any(p.startswith("backend") and "fluent" in p for p in problems)
+
+
+def test_all_problems_reported_together(demo):
+    bad = copy.deepcopy(demo)
+    bad["analysis"]["filter_cells"] = [4]
+    bad["cases"] = [{"d_p": 75e-6, "phi": 0.7}]
+    problems, msg = _problems(bad)
+    assert len(problems) >= 2
+    assert "2 problem(s)" in msg or f"{len(problems)} problem(s)" in msg
+    bad["backend"] = "nope"
+    bad["domain"]["cell_dp"] = -1
+    problems, _ = _problems(bad)
+    assert len(problems) == 2  # the schema stage lists both schema violations
+
+
+def test_grid_must_divide_box(demo):
+    demo["domain"]["size_dp"] = [24, 24, 50]
+    problems, _ = _problems(demo)
+    assert any("z edge" in p for p in problems)
+
+
+def test_unknown_key_is_rejected(demo):
+    demo["analysis"]["filter_widths"] = [3]
+    problems, _ = _problems(demo)
+    assert any("filter_widths" in p for p in problems)
+
+
+def test_yaml_float_without_exponent_sign_is_caught(tmp_path: Path):
+    # PyYAML reads 1.0e6 as a string: the schema must say so rather than crash later
+    f = tmp_path / "s.yaml"
+    f.write_text("material:\n  young: 1.0e6\n")
+    cfg = config.merge(config.load(), config.load_yaml(f))
+    problems, _ = _problems(cfg)
+    assert any("material.young" in p and "number" in p for p in problems)
+
+
+def test_case_id_and_derived_values():
+    cfg = config.validate(config.load("paper"))
+    names = [c.name for c in config.cases(cfg)]
+    assert names[0] == "d75_phi0.020" and len(set(names)) == 9
+    c = config.case_by_name(cfg, "d150_phi0.100")
+    assert c.lengths[2] == pytest.approx(960 * 150e-6)
+    assert c.n_particles == pytest.approx(10.56e6, rel=1e-3)

@@ -1,0 +1,120 @@
+"""The DPMFoam case generator and reader, with the real OpenFOAM tools."""
+
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+from coarsedrag import config, packing, physics, runner, snapshot
+from coarsedrag.cases import dpmfoam, plan
+from coarsedrag.readers import openfoam
+
+from .conftest import needs_openfoam
+
+pytestmark = [needs_openfoam, pytest.mark.solver]
+
+
+@pytest.fixture(scope="module")
+def smoke():
+    cfg = config.validate(config.load("smoke"))
+    return cfg, config.cases(cfg)[0]
+
+
+def test_packing_is_exact_uniform_and_overlap_free(smoke):
+    _, case = smoke
+    x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=3)
+    assert len(x) == case.n_particles
+    assert packing.min_periodic_distance(x, case.lengths) >= case.d_p
+    again = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=3)
+    assert np.array_equal(x, again)
+    big = packing.random_packing(6000, (30e-4, 30e-4, 30e-4), 1e-4, seed=1)  # phi ~ 0.12
+    edge = (np.min(np.minimum(big, 30e-4 - big), axis=1) < 2e-4).mean()
+    inner_volume_fraction = 1 - (1 - 2 * 2e-4 / 30e-4) ** 3
+    # no thinner outer layer: the share of particles within 2 d_p of a face matches its volume
+    assert edge == pytest.approx(inner_volume_fraction, rel=0.08)
+
+
+def test_plan_refuses_an_unstable_step(smoke):
+    cfg, case = smoke
+    with pytest.raises(plan.UnstableStepError, match="Courant"):
+        plan.plan_case(case, cfg, dt=1e-2)
+    p = plan.plan_case(case, cfg)
+    assert p.dt * cfg["solver"]["impact_speed_vt"] * case.v_t / case.cell_size <= 0.3 + 1e-12
+    assert p.collision_step < p.contact_time
+    assert abs(p.steps_per_snapshot * p.dt - 0.004 * case.tau_p) < 1e-15
+
+
+def test_generated_dictionaries_are_valid_openfoam(tmp_path, smoke):
+    cfg, case = smoke
+    p = plan.plan_case(case, cfg)
+    x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=1)
+    d = dpmfoam.write_case(case, cfg, p, tmp_path / "c", x)
+    env = runner.foam_env()
+    for f in [
+        "system/controlDict",
+        "system/fvSchemes",
+        "system/fvSolution",
+        "constant/kinematicCloudProperties",
+        "constant/transportProperties",
+        "0/p",
+        "0/U.air",
+    ]:
+        r = subprocess.run(["foamDictionary", str(d / f)], capture_output=True, text=True, env=env)
+        assert r.returncode == 0, (f, r.stdout[-500:], r.stderr[-500:])
+    r = subprocess.run(
+        ["foamDictionary", "-entry", "boundaryField.zmin.jump", str(d / "0/p")],
+        capture_output=True,
+        text=True,
+        env=env,
+    )
+    assert f"{dpmfoam.pressure_jump(case):.6g}"[:6] in r.stdout
+    alpha = subprocess.run(
+        [
+            "foamDictionary",
+            "-entry",
+            "subModels.pairCollisionCoeffs.pairSpringSliderDashpotCoeffs.alpha",
+            "-value",
+            str(d / "constant/kinematicCloudProperties"),
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+    )
+    assert physics.tsuji_restitution(float(alpha.stdout)) == pytest.approx(0.9, abs=1e-6)
+    for tool in (["blockMesh"], ["checkMesh"]):
+        r = subprocess.run(tool, cwd=d, capture_output=True, text=True, env=env)
+        assert r.returncode == 0 and "FOAM FATAL" not in r.stdout, r.stdout[-1000:]
+    assert "Mesh OK." in r.stdout
+
+
+def test_dpmfoam_runs_and_converts(tmp_path, smoke):
+    cfg, case = smoke
+    p = plan.plan_case(case, cfg)
+    x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=1)
+    tmpl = dpmfoam.write_case(case, cfg, p, tmp_path / "tmpl", x)
+    summary = runner.run_case(tmpl, tmp_path / "run", tmp_path / "log.txt")
+    assert len(summary["written"]) >= p.snapshots
+    meta = json.loads((tmp_path / "run" / "coarsedrag.json").read_text())
+    snap = openfoam.read_snapshot(tmp_path / "run", meta["snapshot_times"][-1])
+    assert snap.n_particles == case.n_particles
+    assert np.array_equal(snap.ids, np.arange(case.n_particles))
+    assert snap.shape == case.shape
+    # the solver's phi conserves solid volume to its averaging's precision
+    assert snap.phi.mean() == pytest.approx(
+        case.n_particles * snap.particle_volume / case.box_volume, rel=1e-3
+    )
+    # the gas rises and the particles are still near rest after a few steps
+    assert snap.u_g[..., 2].mean() > 0
+    # the mean-gradient ramp is gone: no linear trend of p'' along z
+    pz = snap.p_g.mean(axis=(0, 1))
+    z = np.arange(len(pz))
+    trend = np.polyfit(z, pz, 1)[0] * len(pz)
+    ramp = abs(dpmfoam.pressure_jump(case)) * case.material.rho_g
+    assert abs(trend) < 0.05 * ramp
+    path = snapshot.write(tmp_path / "s.h5", snap)
+    back = snapshot.read(path)
+    assert np.array_equal(back.x, snap.x) and np.array_equal(back.u_g, snap.u_g)
+    # rerunning a finished run does nothing and loses nothing
+    again = runner.run_case(tmpl, tmp_path / "run", tmp_path / "log.txt")
+    assert again["written"] == summary["written"]

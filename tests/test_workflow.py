@@ -1,0 +1,122 @@
+"""The Snakemake workflow: dry runs of every scene, config errors, and the smoke scene for real."""
+
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from coarsedrag import config, snapshot
+
+from .conftest import needs_openfoam
+
+ROOT = config.ROOT
+SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
+SCENES = sorted((ROOT / "config" / "scenes").glob("*.yaml"))
+pytestmark = pytest.mark.workflow
+
+
+def snakemake(workdir: Path, *args: str, timeout: float = 900) -> subprocess.CompletedProcess:
+    env = dict(os.environ, WM_PROJECT_DIR="/usr/share/openfoam")
+    return subprocess.run(
+        [SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "-d", str(workdir), *args],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env=env,
+    )
+
+
+@pytest.mark.parametrize("scene", SCENES, ids=lambda p: p.stem)
+def test_dry_run_of_every_scene(tmp_path, scene):
+    r = snakemake(tmp_path, "--configfile", str(scene), "-n")
+    assert r.returncode == 0, r.stderr[-2000:]
+
+
+def test_paper_dry_run_lists_the_whole_study_fast(tmp_path):
+    start = time.monotonic()
+    r = snakemake(tmp_path, "--configfile", str(ROOT / "config/scenes/paper.yaml"), "-n")
+    elapsed = time.monotonic() - start
+    assert r.returncode == 0, r.stderr[-2000:]
+    counts = job_counts(r.stdout + r.stderr)
+    assert counts["generate_case"] == 9 and counts["run_solver"] == 9
+    assert counts["convert_snapshot"] == 9 * 20 and counts["filter_snapshot"] == 9 * 20
+    assert counts["aggregate_case"] == 9
+    assert elapsed < 10.0
+
+
+def job_counts(text: str) -> dict[str, int]:
+    """The 'Job stats' table of a dry run as {rule: count}."""
+    block = text.split("Job stats:")[-1].splitlines()
+    out = {}
+    for line in block[3:]:
+        parts = line.split()
+        if len(parts) != 2 or not parts[1].isdigit():
+            break
+        out[parts[0]] = int(parts[1])
+    return out
+
+
+def test_bad_config_lists_every_problem_and_runs_nothing(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(
+        "analysis:\n  filter_cells: [4, 99]\n"
+        "cases:\n  - {d_p: -1.0e-6, phi: 0.7}\nbackend: fluent\n"
+    )
+    before = set(tmp_path.iterdir())
+    r = snakemake(tmp_path, "--configfile", str(bad), "-c1")
+    assert r.returncode != 0
+    for needle in (
+        "5 problem(s)",
+        "fluent",
+        "cases.0.d_p",
+        "phi_max",
+        "odd",
+        "wider than the domain",
+    ):
+        assert needle in r.stderr, needle
+    assert not (tmp_path / "results").exists()
+    assert set(tmp_path.iterdir()) - before <= {tmp_path / ".snakemake"}
+
+
+@needs_openfoam
+def test_smoke_scene_end_to_end(tmp_path):
+    """Real DPMFoam run -> snapshots -> Eulerian and Lagrangian corrections -> figures -> report."""
+    r = snakemake(tmp_path, "--configfile", str(ROOT / "config/scenes/smoke.yaml"), "-c2")
+    assert r.returncode == 0, r.stderr[-3000:]
+    res = tmp_path / "results" / "smoke"
+    cfg = config.validate(config.load("smoke"))
+    case = config.cases(cfg)[0]
+    snaps = sorted((res / "snapshots" / case.name).glob("*.h5"))
+    assert len(snaps) == cfg["schedule"]["snapshots"]
+    s = snapshot.read(snaps[-1])
+    assert s.n_particles == case.n_particles
+    assert s.extra_attrs["scene"] == "smoke"
+    table = pd.read_parquet(res / "corrections" / f"{case.name}.parquet")
+    width1 = table[(table["filter_cells"] == 1) & (table["method"] == "eulerian")]
+    # a filter of one cell is the identity: the correction is 1 in every populated bin
+    live = width1[width1["n_used"] > 0]
+    np.testing.assert_allclose(live["sum_num"] / live["sum_den"], 1.0, rtol=1e-9)
+    assert (
+        (table["count"] + table["n_empty"])
+        .groupby([table["method"], table["filter_cells"]])
+        .sum()
+        .loc["eulerian"]
+        .eq(len(snaps) * np.prod(case.shape))
+        .all()
+    )
+    for method in ("eulerian", "lagrangian"):
+        png = res / "figures" / f"{case.name}_{method}.png"
+        assert png.stat().st_size > 10_000
+        assert png.with_suffix(".csv").exists() and png.with_suffix(".pdf").exists()
+    assert "<img" in (res / "report.html").read_text()
+    run = json.loads((res / "simulate" / f"{case.name}.json").read_text())
+    assert run["end_time"] > 0
+    # a second invocation has nothing to do
+    r2 = snakemake(tmp_path, "--configfile", str(ROOT / "config/scenes/smoke.yaml"), "-c2", "-n")
+    assert "Nothing to be done" in r2.stdout + r2.stderr
