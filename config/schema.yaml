@@ -87,3 +87,14 @@ properties:
       phi_max: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.587}
       min_bin_count: {type: integer, minimum: 1, default: 30}
       min_slip: {type: number, minimum: 0, default: 1.0e-6}
+      resolved_interpolation:
+        enum: [solver, cell, trilinear]
+        default: solver
+        description: "gas values at particles for the resolved drag; solver = as solver.interpolation"
+      parcel_seed_fraction:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 1.0
+        description: "share of particles that seed a parcel (a speed/accuracy knob)"
+      parcel_seed: {type: integer, minimum: 0, default: 0}

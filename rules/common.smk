@@ -51,7 +51,7 @@ def get_figures():
     return expand(
         f"{RES}/figures/{{case}}_{{method}}.png",
         case=CASES,
-        method=["eulerian", "lagrangian"],
+        method=["eulerian", "lagrangian", "parcel"],
     )
 
 

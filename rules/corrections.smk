@@ -11,6 +11,7 @@ rule filter_snapshot:
         f"{RES}/benchmarks/corrections/{{case}}/{{k}}.tsv"
     params:
         analysis=config["analysis"],
+        solver=config["solver"],
     script:
         "../scripts/filter_snapshot.py"
 

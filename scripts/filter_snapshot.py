@@ -5,5 +5,7 @@ from pathlib import Path
 from coarsedrag import stages
 
 stages.filter_snapshot(
-    Path(snakemake.input[0]), {"analysis": snakemake.params.analysis}, Path(snakemake.output[0])
+    Path(snakemake.input[0]),
+    {"analysis": snakemake.params.analysis, "solver": snakemake.params.solver},
+    Path(snakemake.output[0]),
 )

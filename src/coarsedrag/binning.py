@@ -128,3 +128,31 @@ def corrections(table: pd.DataFrame, min_count: int = 1) -> pd.DataFrame:
         out["phi_mean"] = np.where(out["count"] > 0, out["sum_phi"] / out["count"], np.nan)
     out["reliable"] = out["n_used"] >= min_count
     return out
+
+
+def table_from_sums(
+    sums: np.ndarray,
+    *,
+    method: str,
+    direction: str,
+    filter_cells: int,
+    cell_dp: float,
+    n_p: int,
+    edges: np.ndarray,
+) -> pd.DataFrame:
+    """The additive table from per-bin sums (nb, len(SUMS)) in the order of ``SUMS``."""
+    frame = pd.DataFrame(np.asarray(sums, dtype=np.float64), columns=SUMS)
+    for c in ("count", "n_used", "n_small_slip", "n_empty"):
+        frame[c] = frame[c].round().astype(np.int64)
+    keys = pd.DataFrame(
+        {
+            "method": method,
+            "direction": direction,
+            "filter_cells": filter_cells,
+            "filter_dp": filter_cells * cell_dp,
+            "n_p": n_p,
+            "phi_lo": edges[:-1],
+            "phi_hi": edges[1:],
+        }
+    )
+    return pd.concat([keys, frame], axis=1)

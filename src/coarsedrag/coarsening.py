@@ -59,8 +59,13 @@ def grid_state(snap: Snapshot, mapping: filtering.Mapping = "kernel") -> GridSta
     v_cell = float(np.prod(snap.spacing))
     vp = snap.particle_volume
     vols = np.full(snap.n_particles, vp)
-    phi = filtering.map_to_grid(snap.x, vols, snap.shape, snap.spacing, mapping) / v_cell
-    mom = filtering.map_to_grid(snap.x, vp * snap.v, snap.shape, snap.spacing, mapping) / v_cell
+    from . import kernels  # compiled mapping; filtering.map_to_grid is its reference
+
+    both = kernels.scatter(
+        snap.x, np.column_stack([vols, vp * snap.v]), snap.shape, snap.spacing, mapping
+    )
+    phi = both[..., 0] / v_cell
+    mom = both[..., 1:] / v_cell
     safe = np.where(phi > 0, phi, 1.0)[..., None]
     u_s = np.where(phi[..., None] > 0, mom / safe, 0.0)
     slip = np.linalg.norm(snap.u_g - u_s, axis=-1)
@@ -138,3 +143,127 @@ def lagrangian(
         phif_i, np.linalg.norm(slip_vec, axis=1), snap.d_p, snap.rho_g, snap.mu_g
     )
     return Samples("lagrangian", width, 1, phif_i, force, slip, beta_model)
+
+
+# ------------------------------------------------------------ paper-scale fast path
+
+
+def filtered_fields(state: GridState, width: int, axis: int) -> FloatArray:
+    """(5, nx, ny, nz): Favre-filtered gas velocity (3), phi_f, d_axis of the filtered p."""
+    _, ug_f = filtering.favre_filter(1.0 - state.phi, state.u_g, width)
+    phi_f = filtering.box_filter(state.phi, width)
+    dpf = filtering.box_filter(state.grad_p[..., axis], width)
+    return np.ascontiguousarray(
+        np.stack([ug_f[..., 0], ug_f[..., 1], ug_f[..., 2], phi_f, dpf], axis=0)
+    )
+
+
+def resolved_force(
+    snap: Snapshot,
+    state: GridState,
+    axis: int,
+    resolved: Literal["cell", "trilinear"] = "trilinear",
+    chunk: int = 2_000_000,
+) -> FloatArray:
+    """beta_i (u_g|i - v_i) - V_p dp|i along ``axis``, per particle (streamed in chunks)."""
+    from . import kernels
+
+    fields = np.ascontiguousarray(
+        np.stack([*np.moveaxis(state.u_g, -1, 0), state.phi, state.grad_p[..., axis]], axis=0)
+    )
+    out = np.empty(snap.n_particles)
+    vp = snap.particle_volume
+    for lo in range(0, snap.n_particles, chunk):
+        hi = min(snap.n_particles, lo + chunk)
+        g = kernels.gather(fields, snap.x[lo:hi], snap.spacing, resolved)
+        rel = g[:, :3] - snap.v[lo:hi]
+        beta = physics.wen_yu_beta_particle(
+            g[:, 3], np.linalg.norm(rel, axis=1), snap.d_p, snap.rho_g, snap.mu_g
+        )
+        out[lo:hi] = beta * rel[:, axis] - vp * g[:, 4]
+    return out
+
+
+def lagrangian_tables(
+    snap: Snapshot,
+    widths: list[int],
+    edges: FloatArray,
+    *,
+    directions: tuple[str, ...] = ("z",),
+    parcel_sizes: tuple[int, ...] = (),
+    state: GridState | None = None,
+    mapping: filtering.Mapping = "kernel",
+    resolved: Literal["cell", "trilinear"] = "trilinear",
+    min_slip: float = 1e-6,
+    seed_fraction: float = 1.0,
+    seed: int = 0,
+    chunk: int = 500_000,
+    progress=None,
+):
+    """Binned tables of the Lagrangian (Eq. 15) and parcel (Eq. 16) coefficients.
+
+    The compiled path of :func:`lagrangian` (its reference) and of parcels: parcels of
+    ``n_p`` are each seed particle and its ``n_p - 1`` nearest neighbours (periodic),
+    the seeds being all particles or a random ``seed_fraction`` of them. Work and
+    memory are bounded by streaming the seeds in chunks.
+    """
+    import pandas as pd
+
+    from . import binning, kernels
+
+    st = state or grid_state(snap, mapping)
+    cell_dp = float(snap.spacing[0] / snap.d_p)
+    lengths = snap.lengths
+    tables = []
+    sums: dict[tuple[str, int, int, str], np.ndarray] = {}
+    res = {d: resolved_force(snap, st, AXES[d], resolved) for d in directions}
+    fields = {(d, w): filtered_fields(st, w, AXES[d]) for d in directions for w in widths}
+
+    def add(key, xs, vs, a, d, w):
+        s = kernels.bin_lagrangian(
+            xs,
+            vs,
+            a,
+            fields[(d, w)],
+            snap.spacing,
+            AXES[d],
+            edges,
+            snap.d_p,
+            snap.rho_g,
+            snap.mu_g,
+            min_slip,
+            binning.PHI_EMPTY,
+        )
+        sums[key] = sums.get(key, 0) + s
+
+    for d in directions:
+        for w in widths:
+            add(("lagrangian", w, 1, d), snap.x, snap.v, res[d], d, w)
+    sizes = tuple(sorted(set(parcel_sizes)))
+    if sizes:
+        n = snap.n_particles
+        if seed_fraction < 1.0:
+            rng = np.random.default_rng(seed)
+            seeds = np.sort(
+                rng.choice(n, size=max(1, int(round(seed_fraction * n))), replace=False)
+            )
+        else:
+            seeds = np.arange(n)
+        index = kernels.NeighbourIndex(snap.x, lengths, max(sizes))
+        for lo in range(0, len(seeds), chunk):
+            part = seeds[lo : lo + chunk]
+            nbr = index.query(snap.x[part])
+            for d in directions:
+                px, pv, pa = kernels.parcel_means(snap.x, snap.v, res[d], part, nbr, sizes, lengths)
+                for s_i, n_p in enumerate(sizes):
+                    for w in widths:
+                        add(("parcel", w, n_p, d), px[s_i], pv[s_i], pa[s_i], d, w)
+            if progress is not None:
+                progress(min(len(seeds), lo + chunk), len(seeds))
+    for (method, w, n_p, d), s in sums.items():
+        tables.append(
+            binning.table_from_sums(
+                s, method=method, direction=d, filter_cells=w, cell_dp=cell_dp, n_p=n_p, edges=edges
+            )
+        )
+    return pd.concat(tables, ignore_index=True)

@@ -1,7 +1,8 @@
 """Grid operations on fully periodic, uniform, cell-centred grids.
 
 * :func:`box_filter` - mean over a cube of ``width`` cells (odd) centred on each
-  cell, periodic wrap, by running sums: cost independent of the width.
+  cell, periodic wrap, separable moving sums (scipy's uniform_filter1d, a running
+  sum in C): cost independent of the width.
 * :func:`map_to_grid` - particle quantities to cells with the mollification kernel
   of Pepiot & Desjardins (2012) over its full 5-cell support per direction, or
   trilinear (cloud-in-cell); weights renormalised so the mapped total equals the
@@ -20,23 +21,11 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy import ndimage
 
 FloatArray = NDArray[np.float64]
 Mapping = Literal["kernel", "trilinear"]
 Interpolation = Literal["trilinear", "cell"]
-
-
-def _running_mean(a: FloatArray, width: int, axis: int) -> FloatArray:
-    n = a.shape[axis]
-    h = width // 2
-    idx = np.arange(-h, n + h) % n
-    ext = np.take(a, idx, axis=axis)
-    c = np.cumsum(ext, axis=axis, dtype=np.float64)
-    zero = np.zeros_like(np.take(c, [0], axis=axis))
-    c = np.concatenate([zero, c], axis=axis)
-    hi = np.take(c, np.arange(width, width + n), axis=axis)
-    lo = np.take(c, np.arange(0, n), axis=axis)
-    return (hi - lo) / width
 
 
 def box_filter(field: ArrayLike, width: int) -> FloatArray:
@@ -54,7 +43,7 @@ def box_filter(field: ArrayLike, width: int) -> FloatArray:
             raise ValueError(
                 f"filter width {width} exceeds the grid's {a.shape[axis]} cells along axis {axis}"
             )
-        a = _running_mean(a, width, axis)
+        a = ndimage.uniform_filter1d(a, width, axis=axis, mode="wrap")
     return a
 
 

@@ -109,3 +109,64 @@ def correction_vs_phi(
     plotted = sel[cols].reset_index(drop=True)
     plotted.to_csv(out_png.with_suffix(".csv"), index=False)
     return plotted
+
+
+def parcel_vs_phi(
+    table: pd.DataFrame,
+    filter_cells: int,
+    out_png: Path,
+    *,
+    direction: str = "z",
+    title: str | None = None,
+) -> pd.DataFrame:
+    """Parcel corrections for every n_p at one filter width, with the Eulerian curve (Fig. 5)."""
+    sel = table[(table["direction"] == direction) & (table["filter_cells"] == filter_cells)]
+    sel = sel[sel["n_used"] > 0].sort_values(["method", "n_p", "phi_lo"])
+    parcels = sel[sel["method"] == "parcel"]
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots()
+        sizes = sorted(parcels["n_p"].unique())
+        colors = plt.cm.plasma(np.linspace(0.0, 0.8, max(1, len(sizes))))
+        for color, n_p in zip(colors, sizes, strict=True):
+            g = parcels[parcels["n_p"] == n_p]
+            good, bad = g[g["reliable"]], g[~g["reliable"]]
+            ax.plot(
+                good["phi_mean"], good["ratio"], "o-", ms=3, color=color, label=f"$n_p$ = {n_p}"
+            )
+            ax.plot(bad["phi_mean"], bad["ratio"], "o", mfc="none", ms=3, color="0.6")
+        eul = sel[(sel["method"] == "eulerian") & sel["reliable"]]
+        ax.plot(eul["phi_mean"], eul["ratio"], "ks--", ms=3, mfc="none", lw=1.2, label="Eulerian")
+        ax.set_xlim(0.0, 0.6)
+        finite = sel["ratio"].to_numpy(dtype=float)
+        finite = finite[np.isfinite(finite)]
+        ax.set_ylim(
+            min(0.0, finite.min() - 0.05) if finite.size else 0.0,
+            max(1.1, finite.max() + 0.05) if finite.size else 1.1,
+        )
+        ax.set_xlabel(r"filtered solid fraction $\bar\phi$")
+        ax.set_ylabel(r"$\langle\bar\beta_z\rangle / \langle\beta_{WY}(\bar\phi, \tilde w)\rangle$")
+        width_dp = sel["filter_dp"].iloc[0] if len(sel) else filter_cells
+        ax.set_title(title or rf"Parcels at $\Delta_f/d_p$ = {width_dp:g}", fontsize=9)
+        ax.legend(loc="best")
+        fig.tight_layout()
+        out_png = Path(out_png)
+        out_png.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(out_png)
+        fig.savefig(out_png.with_suffix(".pdf"))
+        plt.close(fig)
+    cols = [
+        "method",
+        "direction",
+        "filter_dp",
+        "n_p",
+        "phi_lo",
+        "phi_hi",
+        "phi_mean",
+        "n_used",
+        "ratio",
+        "force_ratio",
+        "reliable",
+    ]
+    plotted = sel[cols].reset_index(drop=True)
+    plotted.to_csv(out_png.with_suffix(".csv"), index=False)
+    return plotted

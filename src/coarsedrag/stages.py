@@ -76,12 +76,34 @@ def filter_snapshot(path: Path, cfg: Mapping[str, Any], out: Path) -> pd.DataFra
     state = coarsening.grid_state(snap, ana["mapping"])
     tables = []
     for width in ana["filter_cells"]:
-        for method in (coarsening.eulerian, coarsening.lagrangian):
-            samples = method(snap, width, dirs, state=state)
-            tables.append(binning.bin_samples(samples, edges, cell_dp, ana["min_slip"]))
+        samples = coarsening.eulerian(snap, width, dirs, state=state)
+        tables.append(binning.bin_samples(samples, edges, cell_dp, ana["min_slip"]))
+    tables.append(
+        coarsening.lagrangian_tables(
+            snap,
+            list(ana["filter_cells"]),
+            edges,
+            directions=dirs,
+            parcel_sizes=tuple(ana["parcel_sizes"]),
+            state=state,
+            resolved=resolved_interpolation(cfg),
+            min_slip=ana["min_slip"],
+            seed_fraction=ana["parcel_seed_fraction"],
+            seed=ana["parcel_seed"],
+        )
+    )
     table = pd.concat(tables, ignore_index=True)
     _write_table(table, out)
     return table
+
+
+def resolved_interpolation(cfg: Mapping[str, Any]) -> str:
+    """Interpolation of the resolved gas values at particles: the solver's unless overridden."""
+    choice = cfg["analysis"].get("resolved_interpolation", "solver")
+    if choice != "solver":
+        return str(choice)
+    solver = cfg.get("solver", {}).get("interpolation", "cell")
+    return "cell" if solver == "cell" else "trilinear"
 
 
 def aggregate(paths: Sequence[Path], out: Path) -> pd.DataFrame:
@@ -111,6 +133,16 @@ def figures(tables: Mapping[str, Path], cfg: Mapping[str, Any], outdir: Path) ->
                 rf"Fr$_p$ = {case.froude:.1f}",
             )
             made.append(png)
+        widest = max(ana["filter_cells"])
+        png = Path(outdir) / f"{name}_parcel.png"
+        plotting.parcel_vs_phi(
+            corr,
+            widest,
+            png,
+            title=rf"Parcels, $\Delta_f/d_p$ = {widest * case.cell_dp:g}: "
+            rf"$d_p$ = {case.d_p * 1e6:g} µm, $\langle\phi\rangle$ = {case.phi:g}",
+        )
+        made.append(png)
     return made
 
 

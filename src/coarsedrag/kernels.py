@@ -1,0 +1,471 @@
+"""Compiled (numba) loops over particles for paper-scale snapshots.
+
+The numpy versions in :mod:`coarsedrag.filtering` and :mod:`coarsedrag.coarsening`
+are the references the tests compare these with. Everything here works on
+positions already wrapped into ``[0, L)`` and periodic grids indexed ``[ix, iy, iz]``.
+
+* :func:`scatter` - particle values to cells, kernel (5^3 stencil) or trilinear,
+  per-thread private grids then a sum (no atomics), weights renormalised.
+* :func:`gather` - grid fields at points, trilinear or cell.
+* :func:`bin_lagrangian` - the fused per-sample loop of Eq. 15/16: gathers the
+  filtered fields at each sample, evaluates Wen & Yu at the filtered values and adds
+  the sample straight into per-thread bin sums, so no per-particle array of
+  filtered values is ever stored.
+* :func:`knn` - the k nearest neighbours of each query point under periodic
+  distances, sorted by distance, with a cell list.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+from numba import njit, prange
+
+KERNEL, TRILINEAR, CELL = 0, 1, 2
+SCHEMES = {"kernel": KERNEL, "trilinear": TRILINEAR, "cell": CELL}
+# columns of the per-bin sums of bin_lagrangian (see binning.SUMS)
+N_SUMS = 15
+
+
+@njit(cache=True, inline="always")
+def _xi(L: float) -> float:
+    L = abs(L)
+    if L <= 0.5:
+        return L**4 / 4.0 - 5.0 * L**2 / 8.0 + 115.0 / 192.0
+    if L <= 1.5:
+        return -(L**4) / 6.0 + 5.0 * L**3 / 6.0 - 5.0 * L**2 / 4.0 + 5.0 * L / 24.0 + 55.0 / 96.0
+    if L <= 2.5:
+        return (2.5 - L) ** 4 / 24.0
+    return 0.0
+
+
+@njit(cache=True, inline="always")
+def _stencil1(u: float, n: int, scheme: int, idx: np.ndarray, w: np.ndarray) -> int:
+    """Cells and weights along one axis for a point at u (in cells); returns the stencil size."""
+    if scheme == KERNEL:
+        base = math.floor(u)
+        s = u - (base + 0.5)
+        for m in range(5):
+            idx[m] = (base + m - 2) % n
+            w[m] = _xi(m - 2 - s)
+        return 5
+    if scheme == TRILINEAR:
+        base = math.floor(u - 0.5)
+        t = u - 0.5 - base
+        idx[0] = base % n
+        idx[1] = (base + 1) % n
+        w[0] = 1.0 - t
+        w[1] = t
+        return 2
+    idx[0] = math.floor(u) % n
+    w[0] = 1.0
+    return 1
+
+
+@njit(cache=True, parallel=True)
+def _scatter(x, values, shape, spacing, scheme, nthreads):
+    nx, ny, nz = shape[0], shape[1], shape[2]
+    nv = values.shape[1]
+    n = x.shape[0]
+    grids = np.zeros((nthreads, nx, ny, nz, nv))
+    chunk = (n + nthreads - 1) // nthreads
+    for t in prange(nthreads):
+        ix = np.empty(5, np.int64)
+        iy = np.empty(5, np.int64)
+        iz = np.empty(5, np.int64)
+        wx = np.empty(5)
+        wy = np.empty(5)
+        wz = np.empty(5)
+        g = grids[t]
+        for p in range(t * chunk, min(n, (t + 1) * chunk)):
+            mx = _stencil1(x[p, 0] / spacing[0], nx, scheme, ix, wx)
+            my = _stencil1(x[p, 1] / spacing[1], ny, scheme, iy, wy)
+            mz = _stencil1(x[p, 2] / spacing[2], nz, scheme, iz, wz)
+            sx = 0.0
+            sy = 0.0
+            sz = 0.0
+            for a in range(mx):
+                sx += wx[a]
+            for b in range(my):
+                sy += wy[b]
+            for c in range(mz):
+                sz += wz[c]
+            norm = 1.0 / (sx * sy * sz)
+            for a in range(mx):
+                for b in range(my):
+                    wab = wx[a] * wy[b] * norm
+                    for c in range(mz):
+                        wabc = wab * wz[c]
+                        for k in range(nv):
+                            g[ix[a], iy[b], iz[c], k] += wabc * values[p, k]
+    out = np.zeros((nx, ny, nz, nv))
+    for t in range(nthreads):
+        out += grids[t]
+    return out
+
+
+def scatter(x, values, shape, spacing, scheme="kernel"):
+    """Sum of particle ``values`` (N,) or (N, k) over cells -> (nx, ny, nz[, k])."""
+    vals = np.ascontiguousarray(values, dtype=np.float64)
+    vec = vals.ndim == 2
+    v2 = vals if vec else vals[:, None]
+    out = _scatter(
+        np.ascontiguousarray(x, dtype=np.float64),
+        np.ascontiguousarray(v2),
+        np.asarray(shape, dtype=np.int64),
+        np.asarray(spacing, dtype=np.float64),
+        SCHEMES[scheme],
+        numba.get_num_threads(),
+    )
+    return out if vec else out[..., 0]
+
+
+@njit(cache=True, parallel=True)
+def _gather(fields, x, spacing, scheme):
+    nf, nx, ny, nz = fields.shape
+    n = x.shape[0]
+    out = np.empty((n, nf))
+    for p in prange(n):
+        ix = np.empty(5, np.int64)
+        iy = np.empty(5, np.int64)
+        iz = np.empty(5, np.int64)
+        wx = np.empty(5)
+        wy = np.empty(5)
+        wz = np.empty(5)
+        mx = _stencil1(x[p, 0] / spacing[0], nx, scheme, ix, wx)
+        my = _stencil1(x[p, 1] / spacing[1], ny, scheme, iy, wy)
+        mz = _stencil1(x[p, 2] / spacing[2], nz, scheme, iz, wz)
+        for f in range(nf):
+            acc = 0.0
+            for a in range(mx):
+                for b in range(my):
+                    wab = wx[a] * wy[b]
+                    for c in range(mz):
+                        acc += wab * wz[c] * fields[f, ix[a], iy[b], iz[c]]
+            out[p, f] = acc
+    return out
+
+
+def gather(fields, x, spacing, scheme="trilinear"):
+    """Fields (nf, nx, ny, nz) at points x (N, 3) -> (N, nf)."""
+    return _gather(
+        np.ascontiguousarray(fields, dtype=np.float64),
+        np.ascontiguousarray(x, dtype=np.float64),
+        np.asarray(spacing, dtype=np.float64),
+        SCHEMES[scheme],
+    )
+
+
+@njit(cache=True, inline="always")
+def _wen_yu_particle(phi, w, d_p, rho_g, mu_g, vp):
+    eps = 1.0 - phi
+    re = eps * rho_g * w * d_p / mu_g
+    cdre = 24.0 * (1.0 + 0.15 * re**0.687) if re < 1000.0 else 0.44 * re
+    return 0.75 * cdre * mu_g * vp / (eps * d_p * d_p) * eps**-1.65
+
+
+@njit(cache=True, parallel=True)
+def _bin_lagrangian(
+    xs, vs, a_res, fields, spacing, axis, edges, d_p, rho_g, mu_g, vp, min_slip, phi_empty, nthreads
+):
+    """fields: (5, nx, ny, nz) = u~_gx, u~_gy, u~_gz, phi_f, d_axis <p>. a_res: resolved part."""
+    nf, nx, ny, nz = fields.shape
+    nb = edges.shape[0] - 1
+    n = xs.shape[0]
+    acc = np.zeros((nthreads, nb, N_SUMS))
+    chunk = (n + nthreads - 1) // nthreads
+    for t in prange(nthreads):
+        ix = np.empty(2, np.int64)
+        iy = np.empty(2, np.int64)
+        iz = np.empty(2, np.int64)
+        wx = np.empty(5)
+        wy = np.empty(5)
+        wz = np.empty(5)
+        val = np.empty(5)
+        s = acc[t]
+        for p in range(t * chunk, min(n, (t + 1) * chunk)):
+            _stencil1(xs[p, 0] / spacing[0], nx, TRILINEAR, ix, wx)
+            _stencil1(xs[p, 1] / spacing[1], ny, TRILINEAR, iy, wy)
+            _stencil1(xs[p, 2] / spacing[2], nz, TRILINEAR, iz, wz)
+            for f in range(5):
+                v = 0.0
+                for a in range(2):
+                    for b in range(2):
+                        wab = wx[a] * wy[b]
+                        for c in range(2):
+                            v += wab * wz[c] * fields[f, ix[a], iy[b], iz[c]]
+                val[f] = v
+            phi = val[3]
+            if phi < phi_empty:
+                k = 0
+                while k < nb - 1 and phi >= edges[k + 1]:
+                    k += 1
+                s[k, 3] += 1.0
+                continue
+            wxs = val[0] - vs[p, 0]
+            wys = val[1] - vs[p, 1]
+            wzs = val[2] - vs[p, 2]
+            slip = wxs if axis == 0 else (wys if axis == 1 else wzs)
+            wmag = math.sqrt(wxs * wxs + wys * wys + wzs * wzs)
+            beta = _wen_yu_particle(phi, wmag, d_p, rho_g, mu_g, vp)
+            force = a_res[p] + vp * val[4]
+            model_force = beta * slip
+            # bin: phi_f in [edges[k], edges[k+1]), the top bin takes everything above
+            k = 0
+            if phi >= edges[nb]:
+                k = nb - 1
+            else:
+                lo, hi = 0, nb
+                while hi - lo > 1:
+                    mid = (lo + hi) // 2
+                    if phi >= edges[mid]:
+                        lo = mid
+                    else:
+                        hi = mid
+                k = lo
+            s[k, 0] += 1.0
+            s[k, 4] += phi
+            if abs(slip) < min_slip:
+                s[k, 2] += 1.0
+            else:
+                num = force / slip
+                s[k, 1] += 1.0
+                s[k, 5] += num
+                s[k, 6] += beta
+                s[k, 7] += num * num
+                s[k, 8] += beta * beta
+                s[k, 9] += num * beta
+            s[k, 10] += force
+            s[k, 11] += model_force
+            s[k, 12] += force * force
+            s[k, 13] += model_force * model_force
+            s[k, 14] += force * model_force
+    return acc.sum(axis=0)
+
+
+def bin_lagrangian(
+    xs, vs, a_res, fields, spacing, axis, edges, d_p, rho_g, mu_g, min_slip, phi_empty
+):
+    """Per-bin sums (nb, 15) in the column order of ``binning.SUMS``."""
+    return _bin_lagrangian(
+        np.ascontiguousarray(xs, dtype=np.float64),
+        np.ascontiguousarray(vs, dtype=np.float64),
+        np.ascontiguousarray(a_res, dtype=np.float64),
+        np.ascontiguousarray(fields),
+        np.asarray(spacing, dtype=np.float64),
+        int(axis),
+        np.asarray(edges, dtype=np.float64),
+        float(d_p),
+        float(rho_g),
+        float(mu_g),
+        float(np.pi / 6.0 * d_p**3),
+        float(min_slip),
+        float(phi_empty),
+        numba.get_num_threads(),
+    )
+
+
+# ------------------------------------------------------------------ nearest neighbours
+
+
+@njit(cache=True)
+def _cell_list(x, lengths, nbins):
+    n = x.shape[0]
+    cell = np.empty(n, np.int64)
+    for p in range(n):
+        cx = min(int(x[p, 0] / lengths[0] * nbins[0]), nbins[0] - 1)
+        cy = min(int(x[p, 1] / lengths[1] * nbins[1]), nbins[1] - 1)
+        cz = min(int(x[p, 2] / lengths[2] * nbins[2]), nbins[2] - 1)
+        cell[p] = (cx * nbins[1] + cy) * nbins[2] + cz
+    order = np.argsort(cell, kind="mergesort")
+    ncell = nbins[0] * nbins[1] * nbins[2]
+    start = np.zeros(ncell + 1, np.int64)
+    for p in range(n):
+        start[cell[p] + 1] += 1
+    for c in range(ncell):
+        start[c + 1] += start[c]
+    return order, start
+
+
+@njit(cache=True, inline="always")
+def _heap_push(dist, idx, size, d, j):
+    """Max-heap of the k smallest (dist, idx); returns the new size."""
+    k = dist.shape[0]
+    if size < k:
+        pos = size
+        size += 1
+        dist[pos] = d
+        idx[pos] = j
+        while pos > 0:
+            parent = (pos - 1) // 2
+            if dist[parent] >= dist[pos]:
+                break
+            dist[parent], dist[pos] = dist[pos], dist[parent]
+            idx[parent], idx[pos] = idx[pos], idx[parent]
+            pos = parent
+        return size
+    if d >= dist[0]:
+        return size
+    dist[0] = d
+    idx[0] = j
+    pos = 0
+    while True:
+        left = 2 * pos + 1
+        if left >= k:
+            break
+        big = left
+        if left + 1 < k and dist[left + 1] > dist[left]:
+            big = left + 1
+        if dist[pos] >= dist[big]:
+            break
+        dist[pos], dist[big] = dist[big], dist[pos]
+        idx[pos], idx[big] = idx[big], idx[pos]
+        pos = big
+    return size
+
+
+@njit(cache=True, parallel=True)
+def _knn(x, queries, lengths, k, nbins, order, start):
+    nq = queries.shape[0]
+    out = np.empty((nq, k), np.int64)
+    bw = lengths / nbins
+    max_shell = max(nbins[0], max(nbins[1], nbins[2])) // 2 + 1
+    for q in prange(nq):
+        dist = np.empty(k)
+        idx = np.empty(k, np.int64)
+        size = 0
+        qx, qy, qz = queries[q, 0], queries[q, 1], queries[q, 2]
+        cx = min(int(qx / bw[0]), nbins[0] - 1)
+        cy = min(int(qy / bw[1]), nbins[1] - 1)
+        cz = min(int(qz / bw[2]), nbins[2] - 1)
+        # distance from the query to the faces of its own bin: the covered radius
+        inner = min(
+            min(qx - cx * bw[0], (cx + 1) * bw[0] - qx),
+            min(
+                min(qy - cy * bw[1], (cy + 1) * bw[1] - qy),
+                min(qz - cz * bw[2], (cz + 1) * bw[2] - qz),
+            ),
+        )
+        bmin = min(bw[0], min(bw[1], bw[2]))
+        for shell in range(max_shell + 1):
+            for ox in range(-shell, shell + 1):
+                for oy in range(-shell, shell + 1):
+                    for oz in range(-shell, shell + 1):
+                        if max(abs(ox), max(abs(oy), abs(oz))) != shell:
+                            continue
+                        # each bin once, also when the shell wraps round a short axis
+                        if ox < -((nbins[0] - 1) // 2) or ox > nbins[0] // 2:
+                            continue
+                        if oy < -((nbins[1] - 1) // 2) or oy > nbins[1] // 2:
+                            continue
+                        if oz < -((nbins[2] - 1) // 2) or oz > nbins[2] // 2:
+                            continue
+                        bx = (cx + ox) % nbins[0]
+                        by = (cy + oy) % nbins[1]
+                        bz = (cz + oz) % nbins[2]
+                        c = (bx * nbins[1] + by) * nbins[2] + bz
+                        for m in range(start[c], start[c + 1]):
+                            j = order[m]
+                            dx = x[j, 0] - qx
+                            dy = x[j, 1] - qy
+                            dz = x[j, 2] - qz
+                            dx -= lengths[0] * np.rint(dx / lengths[0])
+                            dy -= lengths[1] * np.rint(dy / lengths[1])
+                            dz -= lengths[2] * np.rint(dz / lengths[2])
+                            size = _heap_push(dist, idx, size, dx * dx + dy * dy + dz * dz, j)
+            covered = inner + shell * bmin
+            if size == k and dist[0] <= covered * covered:
+                break
+        s = np.argsort(dist[:size], kind="mergesort")
+        for m in range(k):
+            out[q, m] = idx[s[m]] if m < size else -1
+    return out
+
+
+class NeighbourIndex:
+    """A cell list over particle positions for repeated k-nearest queries."""
+
+    def __init__(self, x, lengths, k):
+        self.x = np.ascontiguousarray(x, dtype=np.float64)
+        self.lengths = np.asarray(lengths, dtype=np.float64)
+        self.k = int(k)
+        n = len(self.x)
+        density = n / float(np.prod(self.lengths))
+        # bins holding about k/4 particles each: a few shells reach the k-th neighbour
+        width = (max(self.k, 8) / 4.0 / density) ** (1.0 / 3.0)
+        self.nbins = np.maximum(1, (self.lengths / width).astype(np.int64))
+        self.order, self.start = _cell_list(self.x, self.lengths, self.nbins)
+
+    def query(self, queries):
+        """Indices (Q, k) of the k nearest particles of each query point, nearest first."""
+        if self.k > len(self.x):
+            raise ValueError(f"k = {self.k} exceeds the {len(self.x)} particles")
+        return _knn(
+            self.x,
+            np.ascontiguousarray(queries, dtype=np.float64),
+            self.lengths,
+            self.k,
+            self.nbins,
+            self.order,
+            self.start,
+        )
+
+
+@njit(cache=True, parallel=True)
+def _parcel_means(x, v, a_res, seeds, nbr, sizes, lengths):
+    """Parcel centres (unwrapped about the seed, then wrapped), mean velocities and mean
+    resolved force of the first ``sizes[s]`` neighbours of every seed."""
+    nq = nbr.shape[0]
+    ns = sizes.shape[0]
+    px = np.empty((ns, nq, 3))
+    pv = np.empty((ns, nq, 3))
+    pa = np.empty((ns, nq))
+    for q in prange(nq):
+        i = seeds[q]
+        sx = 0.0
+        sy = 0.0
+        sz = 0.0
+        vx = 0.0
+        vy = 0.0
+        vz = 0.0
+        sa = 0.0
+        s = 0
+        for m in range(nbr.shape[1]):
+            j = nbr[q, m]
+            dx = x[j, 0] - x[i, 0]
+            dy = x[j, 1] - x[i, 1]
+            dz = x[j, 2] - x[i, 2]
+            sx += dx - lengths[0] * np.rint(dx / lengths[0])
+            sy += dy - lengths[1] * np.rint(dy / lengths[1])
+            sz += dz - lengths[2] * np.rint(dz / lengths[2])
+            vx += v[j, 0]
+            vy += v[j, 1]
+            vz += v[j, 2]
+            sa += a_res[j]
+            while s < ns and sizes[s] == m + 1:
+                inv = 1.0 / (m + 1)
+                px[s, q, 0] = (x[i, 0] + sx * inv) % lengths[0]
+                px[s, q, 1] = (x[i, 1] + sy * inv) % lengths[1]
+                px[s, q, 2] = (x[i, 2] + sz * inv) % lengths[2]
+                pv[s, q, 0] = vx * inv
+                pv[s, q, 1] = vy * inv
+                pv[s, q, 2] = vz * inv
+                pa[s, q] = sa * inv
+                s += 1
+    return px, pv, pa
+
+
+def parcel_means(x, v, a_res, seeds, nbr, sizes, lengths):
+    """(centres, velocities, resolved force) per parcel size: arrays (len(sizes), Q, ...)."""
+    sizes = np.asarray(sorted(sizes), dtype=np.int64)
+    return _parcel_means(
+        np.ascontiguousarray(x),
+        np.ascontiguousarray(v),
+        np.ascontiguousarray(a_res),
+        np.asarray(seeds, dtype=np.int64),
+        np.ascontiguousarray(nbr),
+        sizes,
+        np.asarray(lengths, dtype=np.float64),
+    )
