@@ -1,10 +1,10 @@
 rule generate_case:
     output:
         directory(f"{RES}/cases/{{case}}"),
-    conda:
-        "../envs/solver.yaml"
     log:
         f"{LOGS}/cases/{{case}}.log",
+    conda:
+        "../envs/solver.yaml"
     script:
         "../scripts/generate_case.py"
 

@@ -3,12 +3,12 @@ rule filter_snapshot:
         f"{RES}/snapshots/{{case}}/{{k}}.h5",
     output:
         f"{RES}/corrections/{{case}}/{{k}}.parquet",
-    conda:
-        "../envs/analysis.yaml"
     log:
         f"{LOGS}/corrections/{{case}}/{{k}}.log",
     benchmark:
         f"{RES}/benchmarks/corrections/{{case}}/{{k}}.tsv"
+    conda:
+        "../envs/analysis.yaml"
     params:
         analysis=config["analysis"],
         solver=config["solver"],
@@ -21,10 +21,10 @@ rule aggregate_case:
         get_snapshot_tables,
     output:
         f"{RES}/corrections/{{case}}.parquet",
-    conda:
-        "../envs/analysis.yaml"
     log:
         f"{LOGS}/corrections/{{case}}.log",
+    conda:
+        "../envs/analysis.yaml"
     script:
         "../scripts/aggregate_case.py"
 

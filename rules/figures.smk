@@ -7,10 +7,10 @@ rule draw_figures:
             caption="report/correction.rst",
             category="Drag corrections",
         ),
-    conda:
-        "../envs/analysis.yaml"
     log:
         f"{LOGS}/figures.log",
+    conda:
+        "../envs/analysis.yaml"
     script:
         "../scripts/draw_figures.py"
 
@@ -27,10 +27,10 @@ rule write_report:
         runs=get_runs(),
     output:
         f"{RES}/report.html",
-    conda:
-        "../envs/analysis.yaml"
     log:
         f"{LOGS}/report.log",
+    conda:
+        "../envs/analysis.yaml"
     script:
         "../scripts/write_report.py"
 

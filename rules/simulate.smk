@@ -3,12 +3,12 @@ rule run_solver:
         f"{RES}/cases/{{case}}",
     output:
         f"{RES}/simulate/{{case}}.json",
-    conda:
-        "../envs/solver.yaml"
     log:
         f"{LOGS}/simulate/{{case}}.log",
     benchmark:
         f"{RES}/benchmarks/simulate/{{case}}.tsv"
+    conda:
+        "../envs/solver.yaml"
     threads: 1
     resources:
         mpi="mpirun",

@@ -3,10 +3,10 @@ rule convert_snapshot:
         f"{RES}/simulate/{{case}}.json",
     output:
         f"{RES}/snapshots/{{case}}/{{k}}.h5",
-    conda:
-        "../envs/analysis.yaml"
     log:
         f"{LOGS}/snapshots/{{case}}/{{k}}.log",
+    conda:
+        "../envs/analysis.yaml"
     params:
         rundir=get_rundir,
         scene=SCENE,

@@ -393,8 +393,9 @@ class NeighbourIndex:
         self.k = int(k)
         n = len(self.x)
         density = n / float(np.prod(self.lengths))
-        # bins holding about k/4 particles each: a few shells reach the k-th neighbour
-        width = (max(self.k, 8) / 4.0 / density) ** (1.0 / 3.0)
+        # bins of about k/12 particles: the shells then overshoot the k-th neighbour's
+        # sphere by little (bigger bins scan many more candidates, smaller ones more bins)
+        width = (max(self.k / 12.0, 2.0) / density) ** (1.0 / 3.0)
         self.nbins = np.maximum(1, (self.lengths / width).astype(np.int64))
         self.order, self.start = _cell_list(self.x, self.lengths, self.nbins)
 
