@@ -25,7 +25,7 @@ from scipy import ndimage
 from scipy.interpolate import RegularGridInterpolator
 from scipy.spatial import cKDTree
 
-from coarsedrag import binning, coarsening, filtering
+from coarsedrag import binning, coarsening
 from coarsedrag.snapshot import Snapshot
 
 
@@ -53,10 +53,22 @@ def synthetic(n: int, shape=(80, 80, 320), d_p=75e-6, seed=0) -> Snapshot:
     v = 0.05 * rng.standard_normal((n, 3))
     v[:, 2] -= 0.2
     return Snapshot(
-        time=0.0, d_p=d_p, rho_p=1500.0, rho_g=1.3, mu_g=1.8e-5,
-        gravity=np.array([0, 0, -9.81]), origin=np.zeros(3), spacing=spacing, phi=phi,
-        u_g=u_g, p_g=ndimage.uniform_filter(rng.standard_normal(shape), 5, mode="wrap"),
-        x=x, v=v, ids=np.arange(n), backend="synthetic", source="bench",
+        time=0.0,
+        d_p=d_p,
+        rho_p=1500.0,
+        rho_g=1.3,
+        mu_g=1.8e-5,
+        gravity=np.array([0, 0, -9.81]),
+        origin=np.zeros(3),
+        spacing=spacing,
+        phi=phi,
+        u_g=u_g,
+        p_g=ndimage.uniform_filter(rng.standard_normal(shape), 5, mode="wrap"),
+        x=x,
+        v=v,
+        ids=np.arange(n),
+        backend="synthetic",
+        source="bench",
     )
 
 
@@ -77,21 +89,34 @@ def main() -> None:
     ap.add_argument("--skip-parcels", action="store_true")
     args = ap.parse_args()
     n = int(args.particles)
-    print(f"# {platform.machine()}, {os.cpu_count()} cores, numba threads "
-          f"{numba.get_num_threads()}; {n:,} particles, 80x80x320 cells, widths {args.widths}")
+    print(
+        f"# {platform.machine()}, {os.cpu_count()} cores, numba threads "
+        f"{numba.get_num_threads()}; {n:,} particles, 80x80x320 cells, widths {args.widths}"
+    )
     snap, _ = timed("synthetic snapshot", lambda: synthetic(n))
     edges = binning.bin_edges(0.02, 0.64)
     # warm the compiled kernels on a tiny problem so that the timings exclude compilation
     small = synthetic(20_000)
-    coarsening.lagrangian_tables(small, [3], edges, parcel_sizes=(8,),
-                                 state=coarsening.grid_state(small))
-    state, t_map = timed("map particles to cells (kernel, 4 quantities)",
-                         lambda: coarsening.grid_state(snap, "kernel"))
-    _, t_eul = timed(f"Eulerian, {len(args.widths)} widths", lambda: [
-        binning.bin_samples(coarsening.eulerian(snap, w, state=state), edges, 3.0)
-        for w in args.widths])
-    _, t_lag = timed(f"Lagrangian, {len(args.widths)} widths", lambda: coarsening.lagrangian_tables(
-        snap, args.widths, edges, state=state, resolved="cell"))
+    coarsening.lagrangian_tables(
+        small, [3], edges, parcel_sizes=(8,), state=coarsening.grid_state(small)
+    )
+    state, t_map = timed(
+        "map particles to cells (kernel, 4 quantities)",
+        lambda: coarsening.grid_state(snap, "kernel"),
+    )
+    _, t_eul = timed(
+        f"Eulerian, {len(args.widths)} widths",
+        lambda: [
+            binning.bin_samples(coarsening.eulerian(snap, w, state=state), edges, 3.0)
+            for w in args.widths
+        ],
+    )
+    _, t_lag = timed(
+        f"Lagrangian, {len(args.widths)} widths",
+        lambda: coarsening.lagrangian_tables(
+            snap, args.widths, edges, state=state, resolved="cell"
+        ),
+    )
     total = t_map + t_eul + t_lag
     print(f"{'=> Eulerian + Lagrangian':<52} {total:9.1f} s")
     t_par = float("nan")
@@ -99,8 +124,14 @@ def main() -> None:
         _, t_par = timed(
             f"parcels n_p = {args.parcel_size}, {len(args.widths)} widths, all particles",
             lambda: coarsening.lagrangian_tables(
-                snap, args.widths, edges, state=state, resolved="cell",
-                parcel_sizes=(args.parcel_size,)))
+                snap,
+                args.widths,
+                edges,
+                state=state,
+                resolved="cell",
+                parcel_sizes=(args.parcel_size,),
+            ),
+        )
     # the straightforward way, on a subset, scaled by particle count
     m = min(n, int(args.baseline_particles))
     scale = n / m
@@ -116,29 +147,40 @@ def main() -> None:
     def baseline_lagrangian():
         for w in args.widths:
             fields = [ndimage.uniform_filter(state.phi, w, mode="wrap")]
-            fields += [ndimage.uniform_filter((1 - state.phi) * state.u_g[..., k], w, mode="wrap")
-                       for k in range(3)]
+            fields += [
+                ndimage.uniform_filter((1 - state.phi) * state.u_g[..., k], w, mode="wrap")
+                for k in range(3)
+            ]
             fields.append(ndimage.uniform_filter(state.grad_p[..., 2], w, mode="wrap"))
             for f in fields:
                 periodic_rgi(f)(xs)
 
-    _, t_base_lag = timed(f"baseline Lagrangian (uniform_filter + RGI) on {m:,}",
-                          baseline_lagrangian)
+    _, t_base_lag = timed(
+        f"baseline Lagrangian (uniform_filter + RGI) on {m:,}", baseline_lagrangian
+    )
     t_base_lag_full = t_base_lag * scale
     t_base_knn_full = float("nan")
     if not args.skip_parcels:
         tree = cKDTree(snap.x, boxsize=snap.lengths)
-        _, t_knn = timed(f"baseline cKDTree k = {args.parcel_size} query of {m:,} (2 workers)",
-                         lambda: tree.query(xs, k=args.parcel_size, workers=2))
+        _, t_knn = timed(
+            f"baseline cKDTree k = {args.parcel_size} query of {m:,} (2 workers)",
+            lambda: tree.query(xs, k=args.parcel_size, workers=2),
+        )
         t_base_knn_full = t_knn * scale
     print(f"\n{'stage':<40} {'coarsedrag [s]':>15} {'straightforward [s]':>20} {'ratio':>7}")
-    print(f"{'Lagrangian, all widths':<40} {t_lag:15.1f} {t_base_lag_full:20.1f} "
-          f"{t_base_lag_full / t_lag:7.1f}")
+    print(
+        f"{'Lagrangian, all widths':<40} {t_lag:15.1f} {t_base_lag_full:20.1f} "
+        f"{t_base_lag_full / t_lag:7.1f}"
+    )
     if not args.skip_parcels:
-        print(f"{'parcel neighbours + binning':<40} {t_par:15.1f} {t_base_knn_full:20.1f} "
-              f"{t_base_knn_full / t_par:7.1f}")
-    print(f"(straightforward figures measured on {m:,} particles and scaled by {scale:.1f}; the "
-          "baseline parcel figure is the neighbour query alone)")
+        print(
+            f"{'parcel neighbours + binning':<40} {t_par:15.1f} {t_base_knn_full:20.1f} "
+            f"{t_base_knn_full / t_par:7.1f}"
+        )
+    print(
+        f"(straightforward figures measured on {m:,} particles and scaled by {scale:.1f}; the "
+        "baseline parcel figure is the neighbour query alone)"
+    )
     print(f"peak memory {peak_gb():.2f} GB")
 
 

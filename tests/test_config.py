@@ -104,7 +104,10 @@ def test_all_problems_reported_together(demo):
     bad["backend"] = "nope"
     bad["domain"]["cell_dp"] = -1
     problems, _ = _problems(bad)
-    assert len(problems) == 2  # the schema stage lists both schema violations
+    # both schema violations and the semantic ones that can still be checked
+    assert any(p.startswith("backend") for p in problems)
+    assert any(p.startswith("domain.cell_dp") for p in problems)
+    assert any("odd" in p for p in problems) and any("phi_max" in p for p in problems)
 
 
 def test_grid_must_divide_box(demo):

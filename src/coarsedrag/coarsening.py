@@ -184,6 +184,16 @@ def resolved_force(
     return out
 
 
+def particle_order(snap: Snapshot) -> NDArray[np.int64]:
+    """Particle indices sorted by the fluid cell that holds them (stable)."""
+    ijk = np.floor(snap.x / snap.spacing).astype(np.int64)
+    nx, ny, nz = snap.shape
+    cell = (np.clip(ijk[:, 0], 0, nx - 1) * ny + np.clip(ijk[:, 1], 0, ny - 1)) * nz + np.clip(
+        ijk[:, 2], 0, nz - 1
+    )
+    return np.argsort(cell, kind="stable")
+
+
 def lagrangian_tables(
     snap: Snapshot,
     widths: list[int],
@@ -236,9 +246,16 @@ def lagrangian_tables(
         )
         sums[key] = sums.get(key, 0) + s
 
+    # samples in fluid-cell order: the gathers of neighbouring samples then share cache
+    # lines, and parcels of n_p = 1 (seeded in the same order) repeat these sums bit for bit
+    order = particle_order(snap)
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    xs, vs = snap.x[order], snap.v[order]
     for d in directions:
         for w in widths:
-            add(("lagrangian", w, 1, d), snap.x, snap.v, res[d], d, w)
+            add(("lagrangian", w, 1, d), xs, vs, res[d][order], d, w)
+    del xs, vs
     sizes = tuple(sorted(set(parcel_sizes)))
     if sizes:
         n = snap.n_particles
@@ -250,6 +267,7 @@ def lagrangian_tables(
         else:
             seeds = np.arange(n)
         index = kernels.NeighbourIndex(snap.x, lengths, max(sizes))
+        seeds = seeds[np.argsort(rank[seeds], kind="stable")]  # grid order: cache-friendly
         for lo in range(0, len(seeds), chunk):
             part = seeds[lo : lo + chunk]
             nbr = index.query(snap.x[part])

@@ -326,11 +326,43 @@ def _heap_push(dist, idx, size, d, j):
     return size
 
 
+@njit(cache=True, inline="always")
+def _visit_bin(c, start, xs, order, lengths, half, qx, qy, qz, dist, idx, size):
+    for m in range(start[c], start[c + 1]):
+        dx = xs[m, 0] - qx
+        dy = xs[m, 1] - qy
+        dz = xs[m, 2] - qz
+        if dx > half[0]:
+            dx -= lengths[0]
+        elif dx < -half[0]:
+            dx += lengths[0]
+        if dy > half[1]:
+            dy -= lengths[1]
+        elif dy < -half[1]:
+            dy += lengths[1]
+        if dz > half[2]:
+            dz -= lengths[2]
+        elif dz < -half[2]:
+            dz += lengths[2]
+        size = _heap_push(dist, idx, size, dx * dx + dy * dy + dz * dz, order[m])
+    return size
+
+
 @njit(cache=True, parallel=True)
-def _knn(x, queries, lengths, k, nbins, order, start):
+def _knn(xs, order, start, queries, lengths, k, nbins, offsets, lower, cheb):
+    """k nearest of each query. Bins are visited in order of their lower-bound distance
+    (``offsets``/``lower``, every offset of Chebyshev norm <= ``cheb``), stopping when the
+    next bound exceeds the k-th distance; beyond that, whole shells (sparse regions)."""
     nq = queries.shape[0]
     out = np.empty((nq, k), np.int64)
     bw = lengths / nbins
+    half = lengths / 2.0
+    bmin = min(bw[0], min(bw[1], bw[2]))
+    lo = np.empty(3, np.int64)
+    hi = np.empty(3, np.int64)
+    for a in range(3):
+        lo[a] = -((nbins[a] - 1) // 2)
+        hi[a] = nbins[a] // 2
     max_shell = max(nbins[0], max(nbins[1], nbins[2])) // 2 + 1
     for q in prange(nq):
         dist = np.empty(k)
@@ -340,77 +372,87 @@ def _knn(x, queries, lengths, k, nbins, order, start):
         cx = min(int(qx / bw[0]), nbins[0] - 1)
         cy = min(int(qy / bw[1]), nbins[1] - 1)
         cz = min(int(qz / bw[2]), nbins[2] - 1)
-        # distance from the query to the faces of its own bin: the covered radius
-        inner = min(
-            min(qx - cx * bw[0], (cx + 1) * bw[0] - qx),
-            min(
-                min(qy - cy * bw[1], (cy + 1) * bw[1] - qy),
-                min(qz - cz * bw[2], (cz + 1) * bw[2] - qz),
-            ),
-        )
-        bmin = min(bw[0], min(bw[1], bw[2]))
-        for shell in range(max_shell + 1):
-            for ox in range(-shell, shell + 1):
-                for oy in range(-shell, shell + 1):
-                    for oz in range(-shell, shell + 1):
-                        if max(abs(ox), max(abs(oy), abs(oz))) != shell:
-                            continue
-                        # each bin once, also when the shell wraps round a short axis
-                        if ox < -((nbins[0] - 1) // 2) or ox > nbins[0] // 2:
-                            continue
-                        if oy < -((nbins[1] - 1) // 2) or oy > nbins[1] // 2:
-                            continue
-                        if oz < -((nbins[2] - 1) // 2) or oz > nbins[2] // 2:
-                            continue
-                        bx = (cx + ox) % nbins[0]
-                        by = (cy + oy) % nbins[1]
-                        bz = (cz + oz) % nbins[2]
-                        c = (bx * nbins[1] + by) * nbins[2] + bz
-                        for m in range(start[c], start[c + 1]):
-                            j = order[m]
-                            dx = x[j, 0] - qx
-                            dy = x[j, 1] - qy
-                            dz = x[j, 2] - qz
-                            dx -= lengths[0] * np.rint(dx / lengths[0])
-                            dy -= lengths[1] * np.rint(dy / lengths[1])
-                            dz -= lengths[2] * np.rint(dz / lengths[2])
-                            size = _heap_push(dist, idx, size, dx * dx + dy * dy + dz * dz, j)
-            covered = inner + shell * bmin
-            if size == k and dist[0] <= covered * covered:
+        done = False
+        for o in range(offsets.shape[0]):
+            if size == k and lower[o] >= dist[0]:
+                done = True
                 break
-        s = np.argsort(dist[:size], kind="mergesort")
+            c = (
+                ((cx + offsets[o, 0]) % nbins[0]) * nbins[1] + (cy + offsets[o, 1]) % nbins[1]
+            ) * nbins[2] + (cz + offsets[o, 2]) % nbins[2]
+            size = _visit_bin(c, start, xs, order, lengths, half, qx, qy, qz, dist, idx, size)
+        if not done and not (size == k and dist[0] <= (cheb * bmin) ** 2):
+            for shell in range(cheb + 1, max_shell + 1):
+                for ox in range(-shell, shell + 1):
+                    for oy in range(-shell, shell + 1):
+                        for oz in range(-shell, shell + 1):
+                            if max(abs(ox), max(abs(oy), abs(oz))) != shell:
+                                continue
+                            if ox < lo[0] or ox > hi[0] or oy < lo[1] or oy > hi[1]:
+                                continue
+                            if oz < lo[2] or oz > hi[2]:
+                                continue
+                            c = (((cx + ox) % nbins[0]) * nbins[1] + (cy + oy) % nbins[1]) * nbins[
+                                2
+                            ] + (cz + oz) % nbins[2]
+                            size = _visit_bin(
+                                c, start, xs, order, lengths, half, qx, qy, qz, dist, idx, size
+                            )
+                if size == k and dist[0] <= (shell * bmin) ** 2:
+                    break
+        srt = np.argsort(dist[:size], kind="mergesort")
         for m in range(k):
-            out[q, m] = idx[s[m]] if m < size else -1
+            out[q, m] = idx[srt[m]] if m < size else -1
     return out
+
+
+def _offset_table(nbins: np.ndarray, bw: np.ndarray, cheb: int):
+    """Every bin offset of Chebyshev norm <= cheb (each bin once under periodic wrap),
+    sorted by the smallest squared distance any point of the centre bin can have to it."""
+    axes = []
+    for a in range(3):
+        lo, hi = -((int(nbins[a]) - 1) // 2), int(nbins[a]) // 2
+        axes.append(np.arange(max(lo, -cheb), min(hi, cheb) + 1))
+    o = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    gap = np.maximum(np.abs(o) - 1, 0) * bw
+    lower = (gap**2).sum(axis=1)
+    s = np.argsort(lower, kind="stable")
+    return np.ascontiguousarray(o[s]), np.ascontiguousarray(lower[s])
 
 
 class NeighbourIndex:
     """A cell list over particle positions for repeated k-nearest queries."""
 
-    def __init__(self, x, lengths, k):
+    def __init__(self, x, lengths, k, per_bin: float = 2.5, cheb: int = 8):
         self.x = np.ascontiguousarray(x, dtype=np.float64)
         self.lengths = np.asarray(lengths, dtype=np.float64)
         self.k = int(k)
         n = len(self.x)
         density = n / float(np.prod(self.lengths))
-        # bins of about k/12 particles: the shells then overshoot the k-th neighbour's
-        # sphere by little (bigger bins scan many more candidates, smaller ones more bins)
-        width = (max(self.k / 12.0, 2.0) / density) ** (1.0 / 3.0)
+        # small bins (a few particles each) visited nearest-first: little overshoot of the
+        # k-th neighbour's sphere
+        width = (per_bin / density) ** (1.0 / 3.0)
         self.nbins = np.maximum(1, (self.lengths / width).astype(np.int64))
         self.order, self.start = _cell_list(self.x, self.lengths, self.nbins)
+        self.sorted_x = np.ascontiguousarray(self.x[self.order])
+        self.cheb = int(cheb)
+        self.offsets, self.lower = _offset_table(self.nbins, self.lengths / self.nbins, self.cheb)
 
     def query(self, queries):
         """Indices (Q, k) of the k nearest particles of each query point, nearest first."""
         if self.k > len(self.x):
             raise ValueError(f"k = {self.k} exceeds the {len(self.x)} particles")
         return _knn(
-            self.x,
+            self.sorted_x,
+            self.order,
+            self.start,
             np.ascontiguousarray(queries, dtype=np.float64),
             self.lengths,
             self.k,
             self.nbins,
-            self.order,
-            self.start,
+            self.offsets,
+            self.lower,
+            self.cheb,
         )
 
 
