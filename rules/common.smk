@@ -55,6 +55,18 @@ def get_figures():
     )
 
 
+def get_last_snapshot(wildcards):
+    return f"{RES}/snapshots/{wildcards.case}/{SNAPSHOTS[-1]}.h5"
+
+
+def get_case_name(wildcards):
+    return wildcards.case
+
+
+def get_pictures():
+    return expand(f"{RES}/figures/{{case}}_phi.png", case=CASES)
+
+
 def get_final_outputs():
     return [f"{RES}/report.html"]
 

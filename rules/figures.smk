@@ -15,14 +15,34 @@ rule draw_figures:
         "../scripts/draw_figures.py"
 
 
+rule draw_picture:
+    input:
+        get_last_snapshot,
+    output:
+        report(
+            f"{RES}/figures/{{case}}_phi.png",
+            caption="report/picture.rst",
+            category="Solid fraction",
+        ),
+    log:
+        f"{LOGS}/figures/{{case}}_phi.log",
+    conda:
+        "../envs/analysis.yaml"
+    params:
+        case=get_case_name,
+    script:
+        "../scripts/draw_picture.py"
+
+
 rule figures:
     input:
         get_figures(),
+        get_pictures(),
 
 
 rule write_report:
     input:
-        figures=get_figures(),
+        figures=get_figures() + get_pictures(),
         tables=get_case_tables(),
         runs=get_runs(),
     output:

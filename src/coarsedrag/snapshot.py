@@ -92,8 +92,20 @@ class Snapshot:
         return np.asarray(ug - self.v.mean(axis=0))
 
 
-def write(path: str | Path, snap: Snapshot, *, compression: str | None = "gzip") -> Path:
-    """Write ``snap`` atomically (temporary file, then rename)."""
+def write(
+    path: str | Path,
+    snap: Snapshot,
+    *,
+    compression: str | None = "gzip",
+    paraview: bool = True,
+) -> Path:
+    """Write ``snap`` atomically (temporary file, then rename).
+
+    With ``paraview`` (default) the file also holds ``/paraview/*`` (the grid fields in
+    XDMF's order) and a ``.xdmf`` sidecar is written beside it for ParaView.
+    """
+    from . import xdmf
+
     validate(snap, str(path))
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -131,7 +143,11 @@ def write(path: str | Path, snap: Snapshot, *, compression: str | None = "gzip")
             parts.create_dataset("id", data=snap.ids, **opts)
             if snap.f_drag is not None:
                 parts.create_dataset("f_drag", data=snap.f_drag, **opts)
+            if paraview:
+                xdmf.write_paraview_fields(h5, snap, **opts)
         os.replace(tmp, path)
+        if paraview:
+            xdmf.write_sidecar(path, snap)
     finally:
         if tmp.exists():
             tmp.unlink()

@@ -158,3 +158,16 @@ def _write_json(out: Path, data: Mapping[str, Any]) -> None:
     tmp = out.with_name(f".{out.name}.part-{os.getpid()}")
     tmp.write_text(json.dumps(data, indent=2))
     os.replace(tmp, out)
+
+
+def picture(path: Path, out: Path, cfg: Mapping[str, Any], name: str) -> Path:
+    """The Fig. 2-style picture of one snapshot."""
+    from . import pictures
+
+    snap = snapshot.read(path)
+    case = config.case_by_name(cfg, name)
+    title = (
+        rf"{name}: $d_p$ = {case.d_p * 1e6:g} µm, $\langle\phi\rangle$ = {case.phi:g}, "
+        f"t = {snap.time:.4g} s ({snap.time / case.tau_p:.2f} $\\tau_p$)"
+    )
+    return pictures.phi_picture(snap, out, title)

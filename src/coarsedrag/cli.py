@@ -1,0 +1,146 @@
+"""Command line: ``coarsedrag inspect SNAPSHOT.h5`` and ``coarsedrag filter SNAPSHOT.h5 ...``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+def _inspect(args: argparse.Namespace) -> int:
+    from . import snapshot
+
+    status = 0
+    for path in args.snapshots:
+        try:
+            s = snapshot.read(path)
+        except snapshot.SnapshotError as exc:
+            print(f"INVALID {exc}", file=sys.stderr)
+            status = 1
+            continue
+        vp = s.particle_volume
+        box = float(np.prod(s.lengths))
+        slip = s.mean_slip()
+        print(f"{path}: valid (schema_version {snapshot.SCHEMA_VERSION})")
+        print(f"  time        {s.time:.6g} s   backend {s.backend}   source {s.source}")
+        print(
+            f"  grid        {s.shape[0]} x {s.shape[1]} x {s.shape[2]} cells of "
+            f"{s.spacing[0]:.4g} x {s.spacing[1]:.4g} x {s.spacing[2]:.4g} m "
+            f"(box {' x '.join(f'{v:.4g}' for v in s.lengths)} m)"
+        )
+        print(
+            f"  particles   N = {s.n_particles:,}, d_p = {s.d_p:.4g} m, rho_p = {s.rho_p:g} kg/m3"
+        )
+        print(
+            f"  <phi>       {s.phi.mean():.6f} (grid field), {s.n_particles * vp / box:.6f} "
+            "(N V_p / V_box)"
+        )
+        print(f"  phi range   {s.phi.min():.4f} .. {s.phi.max():.4f}")
+        print(f"  mean slip   ({slip[0]:+.4g}, {slip[1]:+.4g}, {slip[2]:+.4g}) m/s")
+        print(
+            f"  drag        {'per-particle f_drag present' if s.f_drag is not None else 'no f_drag'}"
+        )
+        for key, value in sorted(s.extra_attrs.items()):
+            if key not in ("config",):
+                print(f"  {key:<11} {value}")
+    return status
+
+
+def _filter(args: argparse.Namespace) -> int:
+    import pandas as pd
+
+    from . import binning, coarsening, snapshot
+
+    s = snapshot.read(args.snapshot)
+    edges = binning.bin_edges(args.bin_width, args.bin_max)
+    cell_dp = float(s.spacing[0] / s.d_p)
+    t0 = time.perf_counter()
+    state = coarsening.grid_state(s, args.mapping)
+    tables = []
+    for w in args.widths:
+        samples = coarsening.eulerian(s, w, tuple(args.directions), state=state)
+        tables.append(binning.bin_samples(samples, edges, cell_dp, args.min_slip))
+        print(f"eulerian width {w}: done ({time.perf_counter() - t0:.1f} s)", file=sys.stderr)
+
+    def progress(done: int, total: int) -> None:
+        print(
+            f"parcels: {done:,} / {total:,} seeds ({time.perf_counter() - t0:.1f} s)",
+            file=sys.stderr,
+        )
+
+    tables.append(
+        coarsening.lagrangian_tables(
+            s,
+            args.widths,
+            edges,
+            directions=tuple(args.directions),
+            parcel_sizes=tuple(args.parcel_sizes),
+            state=state,
+            resolved=args.resolved,
+            min_slip=args.min_slip,
+            seed_fraction=args.seed_fraction,
+            seed=args.seed,
+            progress=progress,
+        )
+    )
+    table = pd.concat(tables, ignore_index=True)
+    out = Path(args.output)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    if out.suffix == ".csv":
+        table.to_csv(out, index=False)
+    else:
+        table.to_parquet(out, index=False)
+    corr = binning.corrections(table)
+    live = corr[corr["n_used"] > 0]
+    print(
+        f"wrote {out}: {len(table)} rows; {len(live)} populated bins "
+        f"({time.perf_counter() - t0:.1f} s)",
+        file=sys.stderr,
+    )
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="coarsedrag", description=__doc__)
+    sub = ap.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("inspect", help="summarise and validate snapshot files")
+    p.add_argument("snapshots", nargs="+", type=Path)
+    p.set_defaults(func=_inspect)
+    f = sub.add_parser("filter", help="filtered drag corrections of one snapshot -> binned table")
+    f.add_argument("snapshot", type=Path)
+    f.add_argument("-o", "--output", required=True, help=".parquet or .csv")
+    f.add_argument(
+        "-w", "--widths", type=int, nargs="+", default=[3, 5, 7], help="odd filter widths in cells"
+    )
+    f.add_argument("--parcel-sizes", type=int, nargs="*", default=[1, 8, 27])
+    f.add_argument("--directions", nargs="+", default=["z"], choices=["x", "y", "z"])
+    f.add_argument("--mapping", default="kernel", choices=["kernel", "trilinear"])
+    f.add_argument(
+        "--resolved",
+        default="cell",
+        choices=["cell", "trilinear"],
+        help="interpolation of resolved gas values at particles (the solver's)",
+    )
+    f.add_argument("--bin-width", type=float, default=0.02)
+    f.add_argument("--bin-max", type=float, default=0.64)
+    f.add_argument("--min-slip", type=float, default=1e-6)
+    f.add_argument("--seed-fraction", type=float, default=1.0)
+    f.add_argument("--seed", type=int, default=0)
+    f.set_defaults(func=_filter)
+    args = ap.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except Exception as exc:  # a clear one-line message, not a traceback, for known errors
+        from .snapshot import SnapshotError
+
+        if isinstance(exc, SnapshotError | ValueError | FileNotFoundError):
+            print(f"coarsedrag {args.command}: error: {exc}", file=sys.stderr)
+            return 2
+        raise
+
+
+if __name__ == "__main__":
+    sys.exit(main())
