@@ -29,7 +29,7 @@ schedule:               # times in units of tau_p^St of each case
 backend: dpmfoam        # dpmfoam | mppic | cfdem
 
 solver:
-  tasks: 1                  # MPI ranks per case
+  tasks: 2                  # MPI ranks per case (split along x and y only)
   interpolation: cell       # gas velocity at particles: cell | cellPoint
   cfl: 0.3                  # fluid Courant number at the expected gas speed
   collision_resolution_steps: 12

@@ -9,7 +9,7 @@ rule run_solver:
         f"{RES}/benchmarks/simulate/{{case}}.tsv"
     conda:
         "../envs/solver.yaml"
-    threads: 1
+    threads: solver_tasks
     resources:
         mpi="mpirun",
         tasks=solver_tasks,

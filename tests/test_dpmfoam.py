@@ -118,3 +118,23 @@ def test_dpmfoam_runs_and_converts(tmp_path, smoke):
     # rerunning a finished run does nothing and loses nothing
     again = runner.run_case(tmpl, tmp_path / "run", tmp_path / "log.txt")
     assert again["written"] == summary["written"]
+
+
+def test_two_ranks_give_the_serial_solution(tmp_path, smoke):
+    """decomposePar / mpirun / reconstructPar: same particles, same gas flow as in serial."""
+    cfg, case = smoke
+    cfg2 = {**cfg, "solver": {**cfg["solver"], "tasks": 2}}
+    p = plan.plan_case(case, cfg)
+    x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=1)
+    snaps = []
+    for name, c, tasks in (("serial", cfg, 1), ("parallel", cfg2, 2)):
+        tmpl = dpmfoam.write_case(case, c, p, tmp_path / f"tmpl-{name}", x)
+        runner.run_case(tmpl, tmp_path / name, tmp_path / f"{name}.log", tasks=tasks)
+        snaps.append(openfoam.read_snapshot(tmp_path / name, p.snapshot_times[-1]))
+    serial, parallel = snaps
+    assert parallel.n_particles == serial.n_particles
+    assert len(np.unique(parallel.ids)) == parallel.n_particles
+    # the drive survives the decomposition (it would not if z were split)
+    np.testing.assert_allclose(parallel.mean_slip(), serial.mean_slip(), rtol=1e-3, atol=1e-6)
+    np.testing.assert_allclose(parallel.phi, serial.phi, atol=1e-9)
+    assert dpmfoam.decomposition(case.shape, 2)[2] == 1

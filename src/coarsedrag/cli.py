@@ -40,9 +40,8 @@ def _inspect(args: argparse.Namespace) -> int:
         )
         print(f"  phi range   {s.phi.min():.4f} .. {s.phi.max():.4f}")
         print(f"  mean slip   ({slip[0]:+.4g}, {slip[1]:+.4g}, {slip[2]:+.4g}) m/s")
-        print(
-            f"  drag        {'per-particle f_drag present' if s.f_drag is not None else 'no f_drag'}"
-        )
+        drag = "per-particle f_drag present" if s.f_drag is not None else "no f_drag"
+        print(f"  drag        {drag}")
         for key, value in sorted(s.extra_attrs.items()):
             if key not in ("config",):
                 print(f"  {key:<11} {value}")

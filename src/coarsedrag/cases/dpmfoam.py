@@ -34,6 +34,31 @@ def pressure_jump(case: Case) -> float:
     return -rho_bar * m.gravity * case.lengths[2] / m.rho_g
 
 
+def decomposition(shape: tuple[int, int, int], tasks: int) -> tuple[int, int, int]:
+    """Ranks along x, y, z for ``tasks`` subdomains (Debian's OpenFOAM has no scotch).
+
+    Never along z: a split there turns the z-cyclic pair into processorCyclic patches,
+    where the fixedJump drive is silently lost (seen with v1912: the gas stays at rest).
+    Among the x-y factorisations, the one with the most nearly square subdomains that
+    divides the cells evenly."""
+    best: tuple[float, tuple[int, int, int]] | None = None
+    for a in range(1, tasks + 1):
+        if tasks % a:
+            continue
+        for b in (tasks // a,):
+            n = (a, b, 1)
+            if any(k > s for k, s in zip(n, shape, strict=True)):
+                continue
+            sub = [s / k for s, k in zip(shape[:2], n[:2], strict=True)]
+            uneven = sum(s % k != 0 for s, k in zip(shape, n, strict=True))
+            score = max(sub) / min(sub) + 10.0 * uneven
+            if best is None or score < best[0]:
+                best = (score, n)
+    if best is None:
+        raise ValueError(f"cannot split a {shape} grid into {tasks} subdomains")
+    return best[1]
+
+
 def _block_mesh(case: Case) -> dict[str, Any]:
     lx, ly, lz = case.lengths
     nx, ny, nz = case.shape
@@ -308,8 +333,8 @@ def write_case(
         d / "system" / "decomposeParDict",
         {
             "numberOfSubdomains": tasks,
-            "method": "scotch" if tasks > 1 else "simple",
-            "simpleCoeffs": {"n": (1, 1, 1)},
+            "method": "simple",
+            "simpleCoeffs": {"n": decomposition(case.shape, tasks), "delta": 0.001},
         },
     )
     foamdict.write(

@@ -143,7 +143,10 @@ def read_cloud(time_dir: Path, cloud: str = CLOUD) -> CloudData:
         return _numbers(blk, base / name).reshape(n, comps).squeeze()
 
     v = field("U", 3).reshape(n, 3)
+    # origId counts per injecting processor: (origProcId, origId) is the stable identity
     ids = field("origId", 1).reshape(n).astype(np.int64)
+    if (base / "origProcId").exists():
+        ids += field("origProcId", 1).reshape(n).astype(np.int64) << 32
     d = field("d", 1).reshape(n)
     return CloudData(x=x, v=v, ids=ids, d=d)
 
