@@ -39,13 +39,17 @@ def synthetic(n: int, shape=(80, 80, 320), d_p=75e-6, seed=0) -> Snapshot:
     spacing = np.full(3, h)
     noise = ndimage.uniform_filter(rng.random(shape), 9, mode="wrap")
     noise = (noise - noise.min()) / (noise.max() - noise.min())
-    weight = noise**4  # clustered: dense streamers and dilute voids
+    vp = np.pi / 6 * d_p**3
+    cap = 0.55 * h**3 / vp  # particles per cell at phi = 0.55
+    for power in (6, 5, 4, 3, 2, 1):  # as clustered as the packing limit allows
+        weight = noise**power
+        if n * weight.max() / weight.sum() < cap:
+            break
     counts = rng.multinomial(n, (weight / weight.sum()).ravel())
     cell = np.repeat(np.arange(counts.size), counts)
     ijk = np.column_stack(np.unravel_index(cell, shape)).astype(np.float64)
     x = (ijk + rng.random((n, 3))) * h
     del ijk, cell
-    vp = np.pi / 6 * d_p**3
     phi = np.clip(counts.reshape(shape) * vp / h**3, 0, 0.62)
     u_g = np.zeros((*shape, 3))
     u_g[..., 2] = 0.5 - 0.6 * (phi - phi.mean())

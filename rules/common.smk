@@ -3,6 +3,7 @@ from pathlib import Path
 from snakemake.utils import validate as schema_validate
 
 from coarsedrag import config as cdconfig
+from coarsedrag import stages
 
 try:
     config = cdconfig.validate(
@@ -47,12 +48,20 @@ def get_case_tables():
     return expand(f"{RES}/corrections/{{case}}.parquet", case=CASES)
 
 
+def get_all_snapshot_tables():
+    return expand(f"{RES}/corrections/{{case}}/{{k}}.parquet", case=CASES, k=SNAPSHOTS)
+
+
+GROUPS = sorted({stages.group_name(case.d_p) for case in CASES.values()})
+ANALYSIS = [
+    f"{RES}/analysis/{name}.csv" for name in ("corrections", "extrapolation", "kappa")
+]
+
+
 def get_figures():
-    return expand(
-        f"{RES}/figures/{{case}}_{{method}}.png",
-        case=CASES,
-        method=["eulerian", "lagrangian", "parcel"],
-    )
+    kinds = ["eulerian", "lagrangian", "parcel", "width", "limit"]
+    figs = expand(f"{RES}/figures/{{group}}_{{kind}}.png", group=GROUPS, kind=kinds)
+    return figs + [f"{RES}/figures/limits.png"]
 
 
 def get_last_snapshot(wildcards):
@@ -68,7 +77,7 @@ def get_pictures():
 
 
 def get_final_outputs():
-    return [f"{RES}/report.html"]
+    return [f"{RES}/report.html", *get_case_tables()]
 
 
 def get_rundir(wildcards):

@@ -32,3 +32,19 @@ rule aggregate_case:
 rule corrections:
     input:
         get_case_tables(),
+
+
+rule analyse:
+    input:
+        get_all_snapshot_tables(),
+    output:
+        ANALYSIS,
+        summary=f"{RES}/summary.json",
+    log:
+        f"{LOGS}/analysis.log",
+    benchmark:
+        f"{RES}/benchmarks/analysis.tsv"
+    conda:
+        "../envs/analysis.yaml"
+    script:
+        "../scripts/analyse.py"

@@ -1,6 +1,6 @@
 rule draw_figures:
     input:
-        get_case_tables(),
+        ANALYSIS,
     output:
         report(
             get_figures(),
@@ -43,7 +43,8 @@ rule figures:
 rule write_report:
     input:
         figures=get_figures() + get_pictures(),
-        tables=get_case_tables(),
+        analysis=ANALYSIS,
+        summary=f"{RES}/summary.json",
         runs=get_runs(),
     output:
         f"{RES}/report.html",

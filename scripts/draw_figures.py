@@ -1,8 +1,7 @@
-"""Correction against filtered solid fraction, per case and method."""
+"""The paper's Figs. 3-5 and 7-9 for every particle size, from the analysis tables."""
 
 from pathlib import Path
 
 from coarsedrag import stages
 
-tables = {Path(p).stem: Path(p) for p in snakemake.input}
-stages.figures(tables, snakemake.config, Path(snakemake.output[0]).parent)
+stages.figures(Path(snakemake.input[0]).parent, snakemake.config, Path(snakemake.output[0]).parent)

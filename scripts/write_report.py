@@ -1,4 +1,4 @@
-"""A self-contained HTML page of the run: figures, correction tables, solver runs, config."""
+"""A self-contained HTML page of the run: kappa, figures, corrections, solver runs, config."""
 
 from pathlib import Path
 
@@ -8,6 +8,7 @@ report.write_html(
     Path(snakemake.output[0]),
     snakemake.config,
     figures=[Path(p) for p in snakemake.input.figures],
-    tables=[Path(p) for p in snakemake.input.tables],
+    analysis=[Path(p) for p in snakemake.input.analysis],
+    summary=Path(snakemake.input.summary),
     runs=[Path(p) for p in snakemake.input.runs],
 )

@@ -46,6 +46,7 @@ def test_paper_dry_run_lists_the_whole_study_fast(tmp_path):
     counts = job_counts(r.stdout + r.stderr)
     assert counts["generate_case"] == 9 and counts["run_solver"] == 9
     assert counts["convert_snapshot"] == 9 * 20 and counts["filter_snapshot"] == 9 * 20
+    assert counts["analyse"] == 1 and counts["draw_picture"] == 9
     assert counts["aggregate_case"] == 9
     assert elapsed < 10.0
 
@@ -110,10 +111,17 @@ def test_smoke_scene_end_to_end(tmp_path):
         .eq(len(snaps) * np.prod(case.shape))
         .all()
     )
-    for method in ("eulerian", "lagrangian"):
-        png = res / "figures" / f"{case.name}_{method}.png"
-        assert png.stat().st_size > 10_000
+    for kind in ("eulerian", "lagrangian", "parcel", "width", "limit"):
+        png = res / "figures" / f"d75_{kind}.png"
+        assert png.stat().st_size > 10_000, kind
         assert png.with_suffix(".csv").exists() and png.with_suffix(".pdf").exists()
+    assert (res / "figures" / "limits.png").exists()
+    assert (res / "figures" / f"{case.name}_phi.png").stat().st_size > 10_000
+    summary = json.loads((res / "summary.json").read_text())
+    assert {"kappa", "extrapolation", "corrections"} <= set(summary)
+    # identity again, now through the analysis: width-1 Eulerian bins are exactly 1
+    w1 = [r for r in summary["corrections"] if r["method"] == "eulerian" and r["filter_cells"] == 1]
+    assert w1 and all(abs(r["ratio"] - 1) < 1e-9 for r in w1)
     assert "<img" in (res / "report.html").read_text()
     run = json.loads((res / "simulate" / f"{case.name}.json").read_text())
     assert run["end_time"] > 0

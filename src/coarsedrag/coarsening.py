@@ -66,6 +66,12 @@ def grid_state(snap: Snapshot, mapping: filtering.Mapping = "kernel") -> GridSta
     )
     phi = both[..., 0] / v_cell
     mom = both[..., 1:] / v_cell
+    if phi.max() >= 1.0:
+        raise ValueError(
+            f"particles mapped to the grid give a solid fraction of {phi.max():.3g} >= 1 in "
+            f"{int((phi >= 1).sum())} cells: particles overlap, or the cells "
+            f"({snap.spacing[0] / snap.d_p:.3g} d_p) are too small for the {mapping} mapping"
+        )
     safe = np.where(phi > 0, phi, 1.0)[..., None]
     u_s = np.where(phi[..., None] > 0, mom / safe, 0.0)
     slip = np.linalg.norm(snap.u_g - u_s, axis=-1)

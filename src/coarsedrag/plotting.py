@@ -1,7 +1,10 @@
-"""Figures in one consistent style: PNG for the report, PDF for papers, CSV of what is drawn."""
+"""The paper's figures in one consistent style: PNG for the report, PDF for papers, and a CSV
+of exactly what each figure draws. Bins with too few samples are hollow grey, never solid;
+error bars are the analysis' 95 % intervals."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import matplotlib
@@ -26,6 +29,54 @@ METHOD_TITLES = {
     "lagrangian": "Lagrangian, fluid coarsening",
     "parcel": "Lagrangian, parcels",
 }
+YLABEL = r"$\langle\bar\beta_z\rangle / \langle\beta_{WY}(\bar\phi, \tilde w)\rangle$"
+PHI_LABEL = r"filtered solid fraction $\bar\phi$"
+GREY = "0.6"
+
+
+def _save(fig, out_png: Path, plotted: pd.DataFrame) -> pd.DataFrame:
+    out_png = Path(out_png)
+    out_png.parent.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(out_png)
+    fig.savefig(out_png.with_suffix(".pdf"))
+    plt.close(fig)
+    plotted.reset_index(drop=True).to_csv(out_png.with_suffix(".csv"), index=False)
+    return plotted
+
+
+def _ylim(ax, values: np.ndarray) -> None:
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    top = max(1.1, float(v.max()) + 0.05) if v.size else 1.1
+    bottom = min(0.0, float(v.min()) - 0.05) if v.size else 0.0
+    ax.set_ylim(bottom, top)
+
+
+def _points(ax, g: pd.DataFrame, x: str, color, label: str, style: str = "o-") -> None:
+    """Reliable bins solid with error bars (when the table has them), the rest hollow grey."""
+    good, bad = g[g["reliable"].astype(bool)], g[~g["reliable"].astype(bool)]
+    if "ratio_lo" in g:
+        err = np.vstack([good["ratio"] - good["ratio_lo"], good["ratio_hi"] - good["ratio"]])
+        ax.errorbar(
+            good[x],
+            good["ratio"],
+            yerr=np.clip(err, 0, None),
+            fmt=style,
+            ms=3,
+            color=color,
+            capsize=2,
+            lw=1,
+            label=label,
+        )
+    else:
+        ax.plot(good[x], good["ratio"], style, ms=3, color=color, label=label)
+    ax.plot(bad[x], bad["ratio"], "o", mfc="none", ms=3, color=GREY)
+
+
+def _grey_handle(handles: list, labels: list) -> None:
+    handles.append(plt.Line2D([], [], ls="", marker="o", mfc="none", color=GREY))
+    labels.append("too few samples")
 
 
 def correction_vs_phi(
@@ -39,30 +90,22 @@ def correction_vs_phi(
     gravity: float = 9.81,
     title: str | None = None,
 ) -> pd.DataFrame:
-    """Normalised drag correction sum_num/sum_den against phi_f, one curve per width.
-
-    Bins flagged unreliable are drawn as hollow grey markers. Writes ``out_png``,
-    the PDF beside it and the CSV of the plotted points; returns that table.
-    """
+    """Correction against phi_f, one curve per filter width (Figs. 3 and 4), with Igci &
+    Sundaresan (2011a) at the same widths when v_t and d_p are given."""
     sel = table[(table["method"] == method) & (table["direction"] == direction)]
     sel = sel[sel["n_used"] > 0].sort_values(["filter_cells", "phi_lo"])
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots()
         widths = sorted(sel["filter_dp"].unique())
         colors = plt.cm.viridis(np.linspace(0.0, 0.85, max(1, len(widths))))
-        for color, width in zip(colors, widths, strict=True):
-            g = sel[sel["filter_dp"] == width]
-            good = g[g["reliable"]]
-            ax.plot(
-                good["phi_mean"],
-                good["ratio"],
-                "o-",
-                color=color,
-                ms=3,
-                label=rf"$\Delta_f/d_p$ = {width:g}",
+        for color, width in zip(colors, widths, strict=False):
+            _points(
+                ax,
+                sel[sel["filter_dp"] == width],
+                "phi_mean",
+                color,
+                rf"$\Delta_f/d_p$ = {width:g}",
             )
-            bad = g[~g["reliable"]]
-            ax.plot(bad["phi_mean"], bad["ratio"], "o", mfc="none", color="0.6", ms=3)
             if v_t is not None and d_p is not None:
                 phi = np.linspace(0.0, 0.6, 200)
                 ax.plot(
@@ -73,100 +116,287 @@ def correction_vs_phi(
                     lw=1,
                 )
         ax.set_xlim(0.0, 0.6)
-        finite = sel["ratio"].to_numpy(dtype=float)
-        finite = finite[np.isfinite(finite)]
-        top = max(1.1, float(finite.max()) + 0.05) if finite.size else 1.1
-        bottom = min(0.0, float(finite.min()) - 0.05) if finite.size else 0.0
-        ax.set_ylim(bottom, top)
-        ax.set_xlabel(r"filtered solid fraction $\bar\phi$")
-        ax.set_ylabel(r"$\langle\bar\beta_z\rangle / \langle\beta_{WY}(\bar\phi, \tilde w)\rangle$")
+        _ylim(ax, sel["ratio"])
+        ax.set_xlabel(PHI_LABEL)
+        ax.set_ylabel(YLABEL)
         ax.set_title(title or METHOD_TITLES.get(method, method), fontsize=9)
         handles, labels = ax.get_legend_handles_labels()
         if v_t is not None:
             handles.append(plt.Line2D([], [], ls=":", color="k"))
             labels.append("Igci & Sundaresan (2011)")
-        handles.append(plt.Line2D([], [], ls="", marker="o", mfc="none", color="0.6"))
-        labels.append("too few samples")
+        _grey_handle(handles, labels)
         ax.legend(handles, labels, loc="best")
-        fig.tight_layout()
-        out_png = Path(out_png)
-        out_png.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(out_png)
-        fig.savefig(out_png.with_suffix(".pdf"))
-        plt.close(fig)
-    cols = [
-        "method",
-        "direction",
-        "filter_dp",
-        "phi_lo",
-        "phi_hi",
-        "phi_mean",
-        "n_used",
-        "ratio",
-        "force_ratio",
-        "reliable",
-    ]
-    plotted = sel[cols].reset_index(drop=True)
-    plotted.to_csv(out_png.with_suffix(".csv"), index=False)
-    return plotted
+        cols = [
+            c
+            for c in (
+                "method",
+                "direction",
+                "filter_dp",
+                "phi_lo",
+                "phi_hi",
+                "phi_mean",
+                "n_used",
+                "ratio",
+                "ratio_lo",
+                "ratio_hi",
+                "force_ratio",
+                "reliable",
+            )
+            if c in sel
+        ]
+        return _save(fig, out_png, sel[cols])
 
 
 def parcel_vs_phi(
     table: pd.DataFrame,
-    filter_cells: int,
+    filter_cells: int | Sequence[int],
     out_png: Path,
     *,
     direction: str = "z",
     title: str | None = None,
 ) -> pd.DataFrame:
-    """Parcel corrections for every n_p at one filter width, with the Eulerian curve (Fig. 5)."""
-    sel = table[(table["direction"] == direction) & (table["filter_cells"] == filter_cells)]
-    sel = sel[sel["n_used"] > 0].sort_values(["method", "n_p", "phi_lo"])
-    parcels = sel[sel["method"] == "parcel"]
+    """Parcel corrections for every n_p with the Eulerian curve, one panel per width (Fig. 5)."""
+    widths = [filter_cells] if isinstance(filter_cells, int | np.integer) else list(filter_cells)
+    plotted = []
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(1, len(widths), figsize=(5.0 * len(widths), 3.8), squeeze=False)
+        for ax, w in zip(axes[0], widths, strict=False):
+            sel = table[(table["direction"] == direction) & (table["filter_cells"] == w)]
+            sel = sel[sel["n_used"] > 0].sort_values(["method", "n_p", "phi_lo"])
+            parcels = sel[sel["method"] == "parcel"]
+            sizes = sorted(parcels["n_p"].unique())
+            colors = plt.cm.plasma(np.linspace(0.0, 0.8, max(1, len(sizes))))
+            for color, n_p in zip(colors, sizes, strict=False):
+                _points(ax, parcels[parcels["n_p"] == n_p], "phi_mean", color, f"$n_p$ = {n_p}")
+            eul = sel[sel["method"] == "eulerian"]
+            _points(ax, eul, "phi_mean", "k", "Eulerian", style="s--")
+            ax.set_xlim(0.0, 0.6)
+            _ylim(ax, sel["ratio"])
+            ax.set_xlabel(PHI_LABEL)
+            ax.set_ylabel(YLABEL)
+            width_dp = sel["filter_dp"].iloc[0] if len(sel) else w
+            ax.set_title(rf"$\Delta_f/d_p$ = {width_dp:g}", fontsize=9)
+            handles, labels = ax.get_legend_handles_labels()
+            _grey_handle(handles, labels)
+            ax.legend(handles, labels, loc="best")
+            plotted.append(sel)
+        if title:
+            fig.suptitle(title, fontsize=9)
+        both = pd.concat(plotted) if plotted else pd.DataFrame()
+        cols = [
+            c
+            for c in (
+                "method",
+                "direction",
+                "filter_dp",
+                "n_p",
+                "phi_lo",
+                "phi_hi",
+                "phi_mean",
+                "n_used",
+                "ratio",
+                "ratio_lo",
+                "ratio_hi",
+                "reliable",
+            )
+            if c in both
+        ]
+        return _save(fig, out_png, both[cols] if len(both) else both)
+
+
+def correction_vs_width(
+    corr: pd.DataFrame,
+    ext: pd.DataFrame,
+    out_png: Path,
+    *,
+    phis: Sequence[float] = (0.05, 0.1, 0.3),
+    method: str = "eulerian",
+    direction: str = "z",
+    title: str = "",
+) -> pd.DataFrame:
+    """Correction against 1/(Delta_f/d_p - 3) in the bins holding ``phis``, with the line
+    through the three largest widths and its intercept (Fig. 7)."""
+    sel = corr[(corr["method"] == method) & (corr["direction"] == direction)]
+    ex = ext[(ext["method"] == method) & (ext["direction"] == direction)]
+    rows = []
     with plt.rc_context(STYLE):
         fig, ax = plt.subplots()
-        sizes = sorted(parcels["n_p"].unique())
-        colors = plt.cm.plasma(np.linspace(0.0, 0.8, max(1, len(sizes))))
-        for color, n_p in zip(colors, sizes, strict=True):
-            g = parcels[parcels["n_p"] == n_p]
-            good, bad = g[g["reliable"]], g[~g["reliable"]]
-            ax.plot(
-                good["phi_mean"], good["ratio"], "o-", ms=3, color=color, label=f"$n_p$ = {n_p}"
-            )
-            ax.plot(bad["phi_mean"], bad["ratio"], "o", mfc="none", ms=3, color="0.6")
-        eul = sel[(sel["method"] == "eulerian") & sel["reliable"]]
-        ax.plot(eul["phi_mean"], eul["ratio"], "ks--", ms=3, mfc="none", lw=1.2, label="Eulerian")
-        ax.set_xlim(0.0, 0.6)
-        finite = sel["ratio"].to_numpy(dtype=float)
-        finite = finite[np.isfinite(finite)]
-        ax.set_ylim(
-            min(0.0, finite.min() - 0.05) if finite.size else 0.0,
-            max(1.1, finite.max() + 0.05) if finite.size else 1.1,
+        colors = plt.cm.cividis(np.linspace(0.0, 0.8, len(phis)))
+        for color, phi in zip(colors, phis, strict=False):
+            g = sel[(sel["phi_lo"] <= phi) & (phi < sel["phi_hi"]) & (sel["n_used"] > 0)]
+            if g.empty:
+                continue
+            g = g.sort_values("filter_dp").assign(inverse_width=lambda d: 1 / (d["filter_dp"] - 3))
+            _points(ax, g, "inverse_width", color, rf"$\bar\phi$ = {phi:g}", style="o")
+            e = ex[(ex["phi_lo"] <= phi) & (phi < ex["phi_hi"])]
+            if len(e) and np.isfinite(e["intercept"].iloc[0]):
+                xs = np.linspace(0.0, g["inverse_width"].max(), 20)
+                ax.plot(
+                    xs, e["intercept"].iloc[0] + e["slope"].iloc[0] * xs, "-", color=color, lw=1
+                )
+                ax.errorbar(
+                    [0.0],
+                    e["intercept"].iloc[0],
+                    yerr=[
+                        [e["intercept"].iloc[0] - e["intercept_lo"].iloc[0]],
+                        [e["intercept_hi"].iloc[0] - e["intercept"].iloc[0]],
+                    ],
+                    fmt="D",
+                    color=color,
+                    ms=4,
+                    capsize=2,
+                )
+            rows.append(g.assign(phi_target=phi))
+        ax.set_xlim(left=0.0)
+        plotted = pd.concat(rows) if rows else pd.DataFrame(columns=["ratio"])
+        _ylim(ax, plotted["ratio"])
+        ax.set_xlabel(r"$1 / (\Delta_f/d_p - 3)$")
+        ax.set_ylabel(YLABEL)
+        ax.set_title(
+            f"{METHOD_TITLES[method]}: extrapolation to " r"$\Delta_f \to \infty$" "\n" + title,
+            fontsize=9,
         )
-        ax.set_xlabel(r"filtered solid fraction $\bar\phi$")
-        ax.set_ylabel(r"$\langle\bar\beta_z\rangle / \langle\beta_{WY}(\bar\phi, \tilde w)\rangle$")
-        width_dp = sel["filter_dp"].iloc[0] if len(sel) else filter_cells
-        ax.set_title(title or rf"Parcels at $\Delta_f/d_p$ = {width_dp:g}", fontsize=9)
+        handles, labels = ax.get_legend_handles_labels()
+        handles.append(plt.Line2D([], [], ls="", marker="D", color="k"))
+        labels.append(r"intercept ($\Delta_f \to \infty$)")
+        _grey_handle(handles, labels)
+        ax.legend(handles, labels, loc="best")
+        return _save(fig, out_png, plotted)
+
+
+def limit_vs_phi(
+    ext: pd.DataFrame,
+    kappa: pd.DataFrame,
+    out_png: Path,
+    *,
+    phi_max: float = correlations.PHI_MAX_PARMENTIER,
+    direction: str = "z",
+    title: str = "",
+) -> pd.DataFrame:
+    """Delta_f -> infinity corrections (Eulerian and the largest parcels) with the fitted
+    1 - kappa h, Parmentier's kappa = 3.1 and Igci & Sundaresan's limit 1 - h2D (Fig. 8)."""
+    phi = np.linspace(0.0, 0.6, 300)
+    sel = ext[ext["direction"] == direction]
+    largest = (
+        int(sel.loc[sel["method"] == "parcel", "n_p"].max())
+        if (sel["method"] == "parcel").any()
+        else None
+    )
+    series = [("eulerian", 1, "k", "o", "Eulerian")]
+    if largest is not None:
+        series.append(("parcel", largest, "C3", "^", f"parcels, $n_p$ = {largest}"))
+    rows = []
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots()
+        for method, n_p, color, marker, label in series:
+            g = sel[(sel["method"] == method) & (sel["n_p"] == n_p)]
+            g = g[np.isfinite(g["intercept"])].sort_values("phi_lo")
+            good = g[g["reliable"].astype(bool)]
+            err = np.vstack(
+                [good["intercept"] - good["intercept_lo"], good["intercept_hi"] - good["intercept"]]
+            )
+            ax.errorbar(
+                good["phi_mean"],
+                good["intercept"],
+                yerr=np.clip(err, 0, None),
+                fmt=marker,
+                color=color,
+                ms=4,
+                capsize=2,
+                label=label,
+            )
+            bad = g[~g["reliable"].astype(bool)]
+            ax.plot(bad["phi_mean"], bad["intercept"], marker, mfc="none", color=GREY, ms=4)
+            k = kappa[(kappa["method"] == method) & (kappa["n_p"] == n_p)] if len(kappa) else kappa
+            if len(k):
+                kv, klo, khi = (float(k[c].iloc[0]) for c in ("kappa", "kappa_lo", "kappa_hi"))
+                ax.plot(
+                    phi,
+                    correlations.parmentier_correction(phi, kv, phi_max),
+                    "-",
+                    color=color,
+                    lw=1,
+                    label=rf"fit: $\kappa$ = {kv:.2f} [{klo:.2f}, {khi:.2f}]",
+                )
+            rows.append(g)
+        ax.plot(
+            phi,
+            correlations.parmentier_correction(phi, 3.1, phi_max),
+            "--",
+            color="C0",
+            label=r"Parmentier et al. (2012), $\kappa$ = 3.1",
+        )
+        ax.plot(
+            phi,
+            1 - correlations.igci_h2d(phi),
+            ":",
+            color="C2",
+            label=r"Igci & Sundaresan (2011), $\Delta_f \to \infty$",
+        )
+        ax.set_xlim(0.0, 0.6)
+        ax.set_ylim(0.0, 1.1)
+        ax.set_xlabel(PHI_LABEL)
+        ax.set_ylabel(r"$\Delta_f \to \infty$ correction")
+        ax.set_title(title, fontsize=9)
         ax.legend(loc="best")
-        fig.tight_layout()
-        out_png = Path(out_png)
-        out_png.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(out_png)
-        fig.savefig(out_png.with_suffix(".pdf"))
-        plt.close(fig)
-    cols = [
-        "method",
-        "direction",
-        "filter_dp",
-        "n_p",
-        "phi_lo",
-        "phi_hi",
-        "phi_mean",
-        "n_used",
-        "ratio",
-        "force_ratio",
-        "reliable",
-    ]
-    plotted = sel[cols].reset_index(drop=True)
-    plotted.to_csv(out_png.with_suffix(".csv"), index=False)
-    return plotted
+        plotted = pd.concat(rows) if rows else pd.DataFrame()
+        return _save(fig, out_png, plotted)
+
+
+def limits_by_froude(
+    ext: pd.DataFrame,
+    kappa: pd.DataFrame,
+    out_png: Path,
+    *,
+    phi_max: float = correlations.PHI_MAX_PARMENTIER,
+    method: str = "eulerian",
+    direction: str = "z",
+) -> pd.DataFrame:
+    """Delta_f -> infinity limits for every Froude number with kappa per Fr_p (Fig. 9)."""
+    phi = np.linspace(0.0, 0.6, 300)
+    sel = ext[(ext["method"] == method) & (ext["direction"] == direction) & (ext["n_p"] == 1)]
+    rows = []
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots()
+        frs = sorted(sel["Fr_p"].unique())
+        colors = plt.cm.viridis(np.linspace(0.0, 0.85, max(1, len(frs))))
+        for color, fr in zip(colors, frs, strict=False):
+            g = sel[(sel["Fr_p"] == fr) & np.isfinite(sel["intercept"])].sort_values("phi_lo")
+            good = g[g["reliable"].astype(bool)]
+            err = np.vstack(
+                [good["intercept"] - good["intercept_lo"], good["intercept_hi"] - good["intercept"]]
+            )
+            ax.errorbar(
+                good["phi_mean"],
+                good["intercept"],
+                yerr=np.clip(err, 0, None),
+                fmt="o",
+                color=color,
+                ms=3,
+                capsize=2,
+                label=f"Fr$_p$ = {fr:.1f}",
+            )
+            k = (
+                kappa[(kappa["Fr_p"] == fr) & (kappa["method"] == method) & (kappa["n_p"] == 1)]
+                if len(kappa)
+                else kappa
+            )
+            if len(k):
+                kv = float(k["kappa"].iloc[0])
+                ax.plot(
+                    phi,
+                    correlations.parmentier_correction(phi, kv, phi_max),
+                    "-",
+                    color=color,
+                    lw=1,
+                    label=rf"$\kappa$ = {kv:.2f}",
+                )
+            rows.append(g)
+        ax.set_xlim(0.0, 0.6)
+        ax.set_ylim(0.0, 1.1)
+        ax.set_xlabel(PHI_LABEL)
+        ax.set_ylabel(r"$\Delta_f \to \infty$ correction")
+        ax.set_title(f"{METHOD_TITLES[method]}: limits per Froude number", fontsize=9)
+        ax.legend(loc="best")
+        plotted = pd.concat(rows) if rows else pd.DataFrame()
+        return _save(fig, out_png, plotted)

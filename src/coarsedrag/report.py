@@ -15,8 +15,6 @@ from typing import Any
 import pandas as pd
 import yaml
 
-from . import binning
-
 
 def _versions() -> dict[str, str]:
     out = {"python": platform.python_version()}
@@ -28,48 +26,82 @@ def _versions() -> dict[str, str]:
     return out
 
 
+CAPTIONS = {
+    "eulerian": "Eulerian (filtered two-fluid) correction against filtered solid fraction, one "
+    "curve per filter width (the paper's Fig. 3); dotted: Igci & Sundaresan (2011a).",
+    "lagrangian": "Lagrangian correction with fluid coarsening (Eq. 15; the paper's Fig. 4).",
+    "parcel": "Parcel corrections for each n_p with the Eulerian curve (Eq. 16; Fig. 5).",
+    "width": "Correction against 1/(Delta_f/d_p - 3) and the line through the three largest "
+    "widths; diamonds: the Delta_f -> infinity intercepts (Fig. 7).",
+    "limit": "Delta_f -> infinity corrections with the fitted 1 - kappa h(phi), Parmentier et "
+    "al.'s kappa = 3.1 and Igci & Sundaresan's limit (Fig. 8).",
+    "limits": "Delta_f -> infinity limits for every Froude number, kappa fitted per Fr_p (Fig. 9).",
+    "phi": "Solid fraction of the last snapshot, grey scale 0-0.64 (Fig. 2).",
+}
+
+
+def _caption(path: Path) -> str:
+    kind = Path(path).stem.rsplit("_", 1)[-1]
+    return CAPTIONS.get(kind, Path(path).stem)
+
+
 def write_html(
     out: Path,
     cfg: Mapping[str, Any],
     *,
     figures: Sequence[Path],
-    tables: Sequence[Path],
+    analysis: Sequence[Path],
+    summary: Path,
     runs: Sequence[Path],
 ) -> Path:
+    """Every figure with its caption, the kappa table, the corrections, runs and provenance."""
+    tables = {Path(p).stem: pd.read_csv(p) for p in analysis if Path(p).stat().st_size > 1}
     parts = [
         "<!doctype html><html><head><meta charset='utf-8'>",
         f"<title>coarsedrag: scene {html.escape(str(cfg['scene']))}</title>",
-        "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto}"
+        "<style>body{font-family:sans-serif;max-width:64em;margin:2em auto}"
         "table{border-collapse:collapse;font-size:85%}td,th{border:1px solid #ccc;padding:2px 6px}"
-        "img{max-width:100%}</style></head><body>",
+        "img{max-width:100%}figcaption{font-size:90%;color:#333}</style></head><body>",
         f"<h1>coarsedrag report: scene <code>{html.escape(str(cfg['scene']))}</code></h1>",
-        f"<p>Written {datetime.now(UTC):%Y-%m-%d %H:%M} UTC.</p>",
-        "<h2>Figures</h2>",
+        f"<p>Written {datetime.now(UTC):%Y-%m-%d %H:%M} UTC. Machine-readable results: "
+        f"<code>{html.escape(str(summary))}</code>. Corrections are ratios of bin sums; "
+        "intervals are 95 % (snapshot bootstrap, inflated for the correlation of snapshots in "
+        "time).</p>",
+        "<h2>kappa of 1 - kappa h(phi)</h2>",
     ]
+    kap = tables.get("kappa")
+    if kap is not None and len(kap):
+        parts.append(kap.to_html(index=False, float_format=lambda v: f"{v:.4g}"))
+    else:
+        parts.append("<p>No kappa: no bin had reliable values at the three largest widths.</p>")
+    parts.append("<h2>Figures</h2>")
     for fig in figures:
         data = base64.b64encode(Path(fig).read_bytes()).decode()
         parts.append(
             f"<figure><img src='data:image/png;base64,{data}'>"
-            f"<figcaption>{html.escape(Path(fig).stem)}</figcaption></figure>"
+            f"<figcaption><b>{html.escape(Path(fig).stem)}</b>: "
+            f"{html.escape(_caption(fig))}</figcaption></figure>"
         )
-    parts.append("<h2>Corrections (ratio of bin means; force ratio)</h2>")
-    for path in tables:
-        corr = binning.corrections(pd.read_parquet(path), cfg["analysis"]["min_bin_count"])
-        corr = corr[corr["count"] > 0]
+    corr = tables.get("corrections")
+    if corr is not None:
+        parts.append("<h2>Corrections (populated bins)</h2>")
         cols = [
+            "group",
             "method",
             "direction",
             "filter_dp",
+            "n_p",
             "phi_lo",
             "phi_hi",
-            "count",
             "n_used",
             "ratio",
+            "ratio_lo",
+            "ratio_hi",
             "force_ratio",
             "reliable",
         ]
-        parts.append(f"<h3>{html.escape(Path(path).stem)}</h3>")
-        parts.append(corr[cols].to_html(index=False, float_format=lambda v: f"{v:.4g}"))
+        live = corr[corr["n_used"] > 0]
+        parts.append(live[cols].to_html(index=False, float_format=lambda v: f"{v:.4g}"))
     parts.append("<h2>Solver runs</h2><ul>")
     for run in runs:
         info = json.loads(Path(run).read_text())

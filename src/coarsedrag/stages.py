@@ -112,38 +112,130 @@ def aggregate(paths: Sequence[Path], out: Path) -> pd.DataFrame:
     return table
 
 
-def figures(tables: Mapping[str, Path], cfg: Mapping[str, Any], outdir: Path) -> list[Path]:
-    """Correction against phi_f per case and method."""
+def group_name(d_p: float) -> str:
+    """Cases of one particle size (one Froude number) are analysed together."""
+    return f"d{d_p * 1e6:g}"
+
+
+def analyse(
+    snapshot_tables: Mapping[str, Sequence[Path]],
+    cfg: Mapping[str, Any],
+    outdir: Path,
+    summary_path: Path,
+    *,
+    n_boot: int = 400,
+) -> dict[str, Any]:
+    """Corrections with intervals, Delta_f -> infinity limits and kappa per particle size.
+
+    Writes ``corrections.csv``, ``extrapolation.csv`` and ``kappa.csv`` to ``outdir`` and the
+    machine-readable summary to ``summary_path``.
+    """
+    from . import fitting
+
     ana = cfg["analysis"]
-    made = []
-    for name, path in tables.items():
+    groups: dict[str, dict[str, list[pd.DataFrame]]] = {}
+    for name, paths in snapshot_tables.items():
         case = config.case_by_name(cfg, name)
-        corr = binning.corrections(pd.read_parquet(path), ana["min_bin_count"])
+        groups.setdefault(group_name(case.d_p), {})[name] = [pd.read_parquet(p) for p in paths]
+    corr_all, ext_all, kap_all = [], [], []
+    for group, tables in sorted(groups.items()):
+        case = config.case_by_name(cfg, next(iter(tables)))
+        st = fitting.stack(tables)
+        corr, reps, _ = fitting.correction_table(st, n_boot=n_boot, min_count=ana["min_bin_count"])
+        ext = fitting.extrapolate(corr, reps)
+        kap = fitting.fit_kappa(ext, reps, fitting.interval_of(corr, 0.95), phi_max=ana["phi_max"])
+        for frame in (corr, ext, kap):
+            frame.insert(0, "Fr_p", case.froude)
+            frame.insert(0, "d_p", case.d_p)
+            frame.insert(0, "group", group)
+        corr_all.append(corr)
+        ext_all.append(ext.drop(columns=["_rows"], errors="ignore"))
+        kap_all.append(kap)
+    outdir = Path(outdir)
+    corr_df = pd.concat(corr_all, ignore_index=True)
+    ext_df = pd.concat(ext_all, ignore_index=True)
+    kap_df = pd.concat(kap_all, ignore_index=True) if kap_all else pd.DataFrame()
+    for frame, name in ((corr_df, "corrections"), (ext_df, "extrapolation"), (kap_df, "kappa")):
+        _write_csv(frame, outdir / f"{name}.csv")
+    summary = {
+        "scene": cfg["scene"],
+        "estimator": "ratio of bin sums: sum(filtered coefficient) / sum(Wen-Yu, filtered values)",
+        "interval": "95 %: snapshot bootstrap, sd inflated by sqrt(2 tau_int), Student t",
+        "phi_max": ana["phi_max"],
+        "kappa": _records(kap_df),
+        "extrapolation": _records(ext_df),
+        "corrections": _records(corr_df[corr_df["n_used"] > 0]),
+    }
+    _write_json(Path(summary_path), summary)
+    return summary
+
+
+def _records(frame: pd.DataFrame) -> list[dict[str, Any]]:
+    clean = frame.astype(object).where(pd.notna(frame), None)
+    return [
+        {k: (v.item() if hasattr(v, "item") else v) for k, v in row.items()}
+        for row in clean.to_dict(orient="records")
+    ]
+
+
+def figures(analysis_dir: Path, cfg: Mapping[str, Any], outdir: Path) -> list[Path]:
+    """The paper's Figs. 3-5 and 7-9 for every particle size, from the analysis tables."""
+    ana = cfg["analysis"]
+    corr = pd.read_csv(Path(analysis_dir) / "corrections.csv")
+    ext = pd.read_csv(Path(analysis_dir) / "extrapolation.csv")
+    kap_path = Path(analysis_dir) / "kappa.csv"
+    kap = pd.read_csv(kap_path) if kap_path.stat().st_size > 1 else pd.DataFrame()
+    for frame in (ext, kap):  # an empty CSV reads back as text columns
+        for col in frame.columns:
+            if col not in ("group", "method", "direction", "widths_dp", "reliable"):
+                frame[col] = pd.to_numeric(frame[col])
+        if "reliable" in frame:
+            frame["reliable"] = frame["reliable"].astype(bool)
+    outdir = Path(outdir)
+    made = []
+    for group, g in corr.groupby("group"):
+        case = next(c for c in config.cases(cfg) if group_name(c.d_p) == group)
+        label = rf"$d_p$ = {case.d_p * 1e6:g} µm, Fr$_p$ = {case.froude:.1f}"
         for method in ("eulerian", "lagrangian"):
-            png = Path(outdir) / f"{name}_{method}.png"
+            png = outdir / f"{group}_{method}.png"
             plotting.correction_vs_phi(
-                corr,
+                g,
                 method,
                 png,
                 v_t=case.v_t,
                 d_p=case.d_p,
                 gravity=case.material.gravity,
-                title=f"{plotting.METHOD_TITLES[method]}\n"
-                rf"$d_p$ = {case.d_p * 1e6:g} µm, $\langle\phi\rangle$ = {case.phi:g}, "
-                rf"Fr$_p$ = {case.froude:.1f}",
+                title=f"{plotting.METHOD_TITLES[method]}\n{label}",
             )
             made.append(png)
-        widest = max(ana["filter_cells"])
-        png = Path(outdir) / f"{name}_parcel.png"
-        plotting.parcel_vs_phi(
-            corr,
-            widest,
+        widths = sorted(g["filter_cells"].unique())
+        pick = sorted({min(widths, key=lambda w: abs(w * case.cell_dp - t)) for t in (21, 39)})
+        png = outdir / f"{group}_parcel.png"
+        plotting.parcel_vs_phi(g, pick, png, title=f"Parcels and Eulerian\n{label}")
+        made.append(png)
+        png = outdir / f"{group}_width.png"
+        plotting.correction_vs_width(g, ext[ext["group"] == group], png, title=label)
+        made.append(png)
+        png = outdir / f"{group}_limit.png"
+        plotting.limit_vs_phi(
+            ext[ext["group"] == group],
+            kap[kap["group"] == group] if len(kap) else kap,
             png,
-            title=rf"Parcels, $\Delta_f/d_p$ = {widest * case.cell_dp:g}: "
-            rf"$d_p$ = {case.d_p * 1e6:g} µm, $\langle\phi\rangle$ = {case.phi:g}",
+            phi_max=ana["phi_max"],
+            title=rf"$\Delta_f \to \infty$: {label}",
         )
         made.append(png)
+    png = outdir / "limits.png"
+    plotting.limits_by_froude(ext, kap, png, phi_max=ana["phi_max"])
+    made.append(png)
     return made
+
+
+def _write_csv(table: pd.DataFrame, out: Path) -> None:
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f".{out.name}.part-{os.getpid()}")
+    table.to_csv(tmp, index=False)
+    os.replace(tmp, out)
 
 
 def _write_table(table: pd.DataFrame, out: Path) -> None:

@@ -1,0 +1,125 @@
+"""Uncertainties, extrapolation and kappa on synthetic data with a known answer."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from coarsedrag import correlations, fitting
+
+KAPPA = 3.1
+WIDTHS_DP = [9.0, 15.0, 21.0, 27.0, 33.0, 39.0]
+EDGES = np.linspace(0.0, 0.56, 29)
+
+
+def true_ratio(width_dp, phi):
+    """A prescribed H(Delta_f, phi) whose Delta_f -> infinity limit is 1 - KAPPA h(phi)."""
+    h = correlations.parmentier_h(phi)
+    return 1.0 - KAPPA * h + 0.8 * h / (width_dp - 3.0) * 6.0
+
+
+def synthetic_tables(seed, snapshots=20, rho=0.5, sigma=0.03):
+    rng = np.random.default_rng(seed)
+    centres = 0.5 * (EDGES[1:] + EDGES[:-1])
+    nb = len(centres)
+    noise = np.zeros((snapshots, nb))
+    e = rng.standard_normal(nb)
+    for s in range(snapshots):  # AR(1) in time: snapshots are correlated
+        e = rho * e + np.sqrt(1 - rho**2) * rng.standard_normal(nb)
+        noise[s] = sigma * e
+    tables = []
+    for s in range(snapshots):
+        rows = []
+        for w in WIDTHS_DP:
+            n = np.full(nb, 200.0)
+            den = n * 1.0
+            r = true_ratio(w, centres) + noise[s] + 0.005 * rng.standard_normal(nb)
+            rows.append(
+                pd.DataFrame(
+                    {
+                        "method": "eulerian",
+                        "direction": "z",
+                        "filter_cells": int(w // 3),
+                        "filter_dp": w,
+                        "n_p": 1,
+                        "phi_lo": EDGES[:-1],
+                        "phi_hi": EDGES[1:],
+                        "count": n.astype(int),
+                        "n_used": n.astype(int),
+                        "sum_phi": n * centres,
+                        "sum_num": den * r,
+                        "sum_den": den,
+                        "sum_force": den * r,
+                        "sum_model_force": den,
+                    }
+                )
+            )
+        tables.append(pd.concat(rows, ignore_index=True))
+    return {"case": tables}
+
+
+def run(seed, n_boot=200):
+    st = fitting.stack(synthetic_tables(seed))
+    corr, reps, _ = fitting.correction_table(st, n_boot=n_boot, seed=seed, min_count=10)
+    ext = fitting.extrapolate(corr, reps)
+    return corr, ext, fitting.fit_kappa(ext, reps, fitting.interval_of(corr, 0.95))
+
+
+def test_extrapolation_recovers_the_prescribed_limit_without_noise():
+    tables = synthetic_tables(0, sigma=0.0)
+    for t in tables["case"]:
+        centres = 0.5 * (t["phi_lo"] + t["phi_hi"])
+        exact = true_ratio(t["filter_dp"].to_numpy(), centres.to_numpy())
+        t["sum_num"] = t["sum_den"] * exact
+    st = fitting.stack(tables)
+    corr, reps, _ = fitting.correction_table(st, n_boot=20)
+    ext = fitting.extrapolate(corr, reps)
+    phi = ext["phi_mean"].to_numpy()
+    np.testing.assert_allclose(
+        ext["intercept"], 1 - KAPPA * correlations.parmentier_h(phi), atol=1e-12
+    )
+    kap = fitting.fit_kappa(ext, reps, fitting.interval_of(corr, 0.95))
+    assert kap["kappa"].iloc[0] == pytest.approx(KAPPA, rel=1e-10)
+
+
+def test_kappa_is_recovered_within_its_interval():
+    _, ext, kap = run(1)
+    row = kap.iloc[0]
+    assert row["kappa_lo"] < KAPPA < row["kappa_hi"]
+    assert row["kappa_hi"] - row["kappa_lo"] < 0.5
+
+
+def test_interval_coverage_over_repeated_seeds():
+    """The 95 % intervals of kappa and of bin ratios cover the truth about as often as they say."""
+    hits, ratio_hits, ratio_total = 0, 0, 0
+    seeds = range(40)
+    for seed in seeds:
+        corr, _, kap = run(100 + seed, n_boot=150)
+        row = kap.iloc[0]
+        hits += row["kappa_lo"] <= KAPPA <= row["kappa_hi"]
+        centres = 0.5 * (corr["phi_lo"] + corr["phi_hi"])
+        truth = true_ratio(corr["filter_dp"], centres)
+        inside = (corr["ratio_lo"] <= truth) & (truth <= corr["ratio_hi"])
+        ratio_hits += int(inside.sum())
+        ratio_total += len(corr)
+    coverage = hits / len(seeds)
+    assert 0.8 <= coverage <= 1.0, coverage
+    assert 0.8 <= ratio_hits / ratio_total <= 0.995
+
+
+def test_autocorrelation_time_and_block_length():
+    rng = np.random.default_rng(3)
+    white = rng.standard_normal(4000)
+    assert fitting.integrated_autocorrelation_time(white) == pytest.approx(0.5, abs=0.1)
+    x = np.zeros(4000)
+    for i in range(1, 4000):
+        x[i] = 0.8 * x[i - 1] + rng.standard_normal()
+    # AR(1): tau_int = 1/2 + rho / (1 - rho) = 4.5
+    assert fitting.integrated_autocorrelation_time(x) == pytest.approx(4.5, rel=0.25)
+
+
+def test_bootstrap_weights_resample_whole_snapshots_per_case():
+    tables = synthetic_tables(2, snapshots=6)
+    st = fitting.stack({"a": tables["case"], "b": tables["case"][:4]})
+    w = fitting.bootstrap_weights(st, 50, block=2, seed=0)
+    assert w.shape == (50, 10)
+    assert np.all(w[:, :6].sum(axis=1) == 6) and np.all(w[:, 6:].sum(axis=1) == 4)
