@@ -348,8 +348,8 @@ def _visit_bin(c, start, xs, order, lengths, half, qx, qy, qz, dist, idx, size):
     return size
 
 
-@njit(cache=True, parallel=True)
-def _knn(xs, order, start, queries, lengths, k, nbins, offsets, lower, cheb):
+@njit(cache=True, parallel=True, fastmath=True)
+def _knn(xs, order, start, queries, lengths, k, nbins, offsets, lower, cheb, nthreads):
     """k nearest of each query. Bins are visited in order of their lower-bound distance
     (``offsets``/``lower``, every offset of Chebyshev norm <= ``cheb``), stopping when the
     next bound exceeds the k-th distance; beyond that, whole shells (sparse regions)."""
@@ -364,45 +364,63 @@ def _knn(xs, order, start, queries, lengths, k, nbins, offsets, lower, cheb):
         lo[a] = -((nbins[a] - 1) // 2)
         hi[a] = nbins[a] // 2
     max_shell = max(nbins[0], max(nbins[1], nbins[2])) // 2 + 1
-    for q in prange(nq):
+    chunk = (nq + nthreads - 1) // nthreads
+    for t in prange(nthreads):
         dist = np.empty(k)
         idx = np.empty(k, np.int64)
-        size = 0
-        qx, qy, qz = queries[q, 0], queries[q, 1], queries[q, 2]
-        cx = min(int(qx / bw[0]), nbins[0] - 1)
-        cy = min(int(qy / bw[1]), nbins[1] - 1)
-        cz = min(int(qz / bw[2]), nbins[2] - 1)
-        done = False
-        for o in range(offsets.shape[0]):
-            if size == k and lower[o] >= dist[0]:
-                done = True
-                break
-            c = (
-                ((cx + offsets[o, 0]) % nbins[0]) * nbins[1] + (cy + offsets[o, 1]) % nbins[1]
-            ) * nbins[2] + (cz + offsets[o, 2]) % nbins[2]
-            size = _visit_bin(c, start, xs, order, lengths, half, qx, qy, qz, dist, idx, size)
-        if not done and not (size == k and dist[0] <= (cheb * bmin) ** 2):
-            for shell in range(cheb + 1, max_shell + 1):
-                for ox in range(-shell, shell + 1):
-                    for oy in range(-shell, shell + 1):
-                        for oz in range(-shell, shell + 1):
-                            if max(abs(ox), max(abs(oy), abs(oz))) != shell:
-                                continue
-                            if ox < lo[0] or ox > hi[0] or oy < lo[1] or oy > hi[1]:
-                                continue
-                            if oz < lo[2] or oz > hi[2]:
-                                continue
-                            c = (((cx + ox) % nbins[0]) * nbins[1] + (cy + oy) % nbins[1]) * nbins[
-                                2
-                            ] + (cz + oz) % nbins[2]
-                            size = _visit_bin(
-                                c, start, xs, order, lengths, half, qx, qy, qz, dist, idx, size
-                            )
-                if size == k and dist[0] <= (shell * bmin) ** 2:
+        for q in range(t * chunk, min(nq, (t + 1) * chunk)):
+            size = 0
+            qx, qy, qz = queries[q, 0], queries[q, 1], queries[q, 2]
+            cx = min(int(qx / bw[0]), nbins[0] - 1)
+            cy = min(int(qy / bw[1]), nbins[1] - 1)
+            cz = min(int(qz / bw[2]), nbins[2] - 1)
+            done = False
+            for o in range(offsets.shape[0]):
+                if size == k and lower[o] >= dist[0]:
+                    done = True
                     break
-        srt = np.argsort(dist[:size], kind="mergesort")
-        for m in range(k):
-            out[q, m] = idx[srt[m]] if m < size else -1
+                c = (
+                    ((cx + offsets[o, 0]) % nbins[0]) * nbins[1] + (cy + offsets[o, 1]) % nbins[1]
+                ) * nbins[2] + (cz + offsets[o, 2]) % nbins[2]
+                size = _visit_bin(c, start, xs, order, lengths, half, qx, qy, qz, dist, idx, size)
+            if not done and not (size == k and dist[0] <= (cheb * bmin) ** 2):
+                for shell in range(cheb + 1, max_shell + 1):
+                    for ox in range(-shell, shell + 1):
+                        for oy in range(-shell, shell + 1):
+                            for oz in range(-shell, shell + 1):
+                                if max(abs(ox), max(abs(oy), abs(oz))) != shell:
+                                    continue
+                                if ox < lo[0] or ox > hi[0] or oy < lo[1] or oy > hi[1]:
+                                    continue
+                                if oz < lo[2] or oz > hi[2]:
+                                    continue
+                                c = (
+                                    ((cx + ox) % nbins[0]) * nbins[1] + (cy + oy) % nbins[1]
+                                ) * nbins[2] + (cz + oz) % nbins[2]
+                                size = _visit_bin(
+                                    c, start, xs, order, lengths, half, qx, qy, qz, dist, idx, size
+                                )
+                    if size == k and dist[0] <= (shell * bmin) ** 2:
+                        break
+            # heap sort in place: pop the largest to the end until the heap is empty
+            for end in range(size - 1, 0, -1):
+                dist[0], dist[end] = dist[end], dist[0]
+                idx[0], idx[end] = idx[end], idx[0]
+                pos = 0
+                while True:
+                    left = 2 * pos + 1
+                    if left >= end:
+                        break
+                    big = left
+                    if left + 1 < end and dist[left + 1] > dist[left]:
+                        big = left + 1
+                    if dist[pos] >= dist[big]:
+                        break
+                    dist[pos], dist[big] = dist[big], dist[pos]
+                    idx[pos], idx[big] = idx[big], idx[pos]
+                    pos = big
+            for m in range(k):
+                out[q, m] = idx[m] if m < size else -1
     return out
 
 
@@ -453,6 +471,7 @@ class NeighbourIndex:
             self.offsets,
             self.lower,
             self.cheb,
+            numba.get_num_threads(),
         )
 
 
