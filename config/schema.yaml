@@ -63,6 +63,10 @@ properties:
       impact_speed_vt: {type: number, exclusiveMinimum: 0, default: 2.0}
       write_format: {enum: [ascii, binary], default: ascii}
       seed: {type: integer, minimum: 0, default: 1}
+      packing:
+        enum: [liggghts, random]
+        default: liggghts
+        description: "initial positions: LIGGGHTS insert/pack (shaken), or numpy random sequential addition"
   analysis:
     type: object
     additionalProperties: false

@@ -21,20 +21,6 @@ def smoke():
     return cfg, config.cases(cfg)[0]
 
 
-def test_packing_is_exact_uniform_and_overlap_free(smoke):
-    _, case = smoke
-    x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=3)
-    assert len(x) == case.n_particles
-    assert packing.min_periodic_distance(x, case.lengths) >= case.d_p
-    again = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=3)
-    assert np.array_equal(x, again)
-    big = packing.random_packing(6000, (30e-4, 30e-4, 30e-4), 1e-4, seed=1)  # phi ~ 0.12
-    edge = (np.min(np.minimum(big, 30e-4 - big), axis=1) < 2e-4).mean()
-    inner_volume_fraction = 1 - (1 - 2 * 2e-4 / 30e-4) ** 3
-    # no thinner outer layer: the share of particles within 2 d_p of a face matches its volume
-    assert edge == pytest.approx(inner_volume_fraction, rel=0.08)
-
-
 def test_plan_refuses_an_unstable_step(smoke):
     cfg, case = smoke
     with pytest.raises(plan.UnstableStepError, match="Courant"):

@@ -23,8 +23,9 @@ from . import physics
 ROOT = Path(__file__).resolve().parents[2]
 SCHEMA_PATH = ROOT / "config" / "schema.yaml"
 BACKENDS = ("dpmfoam", "mppic", "cfdem")
-#: Densest initial packing the random packers reach reliably.
-PACKING_LIMIT = 0.35
+#: Densest initial packing the packers reach reliably (LIGGGHTS insert/pack with shaking
+#: places 0.3 in a few passes and fails near 0.35).
+PACKING_LIMIT = 0.3
 
 
 class ConfigError(ValueError):

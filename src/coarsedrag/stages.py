@@ -40,13 +40,34 @@ def generate_case(cfg: Mapping[str, Any], name: str, outdir: Path, log=sys.stder
         )
     p = plan.plan_case(case, cfg)
     log.write(p.describe() + "\n")
-    x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=cfg["solver"]["seed"])
     tmp = _atomic_dir(Path(outdir))
+    x = initial_positions(case, cfg, tmp / "packing")
+    log.write(f"packed {len(x)} particles ({cfg['solver'].get('packing', 'liggghts')})\n")
     dpmfoam.write_case(case, cfg, p, tmp, x, collisions=backend == "dpmfoam")
     if Path(outdir).exists():
         shutil.rmtree(outdir)
     os.replace(tmp, outdir)
     return Path(outdir)
+
+
+def initial_positions(case: config.Case, cfg: Mapping[str, Any], workdir: Path):
+    """The configured packer's positions for ``case`` (LIGGGHTS writes its files in workdir)."""
+    seed = int(cfg["solver"]["seed"])
+    if cfg["solver"].get("packing", "liggghts") == "random":
+        return packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=seed)
+    m = case.material
+    return packing.liggghts_packing(
+        case.n_particles,
+        case.lengths,
+        case.d_p,
+        workdir,
+        rho_p=m.rho_p,
+        young=m.young,
+        poisson=m.poisson,
+        restitution=m.restitution,
+        friction=m.friction,
+        seed=seed,
+    )
 
 
 def simulate(template: Path, rundir: Path, log: Path, done: Path, tasks: int, mpi: str) -> None:
