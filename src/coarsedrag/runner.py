@@ -42,14 +42,55 @@ def _run(cmd: Sequence[str], cwd: Path, log: TextIO) -> None:
         raise SolverError(f"{cmd[0]} failed in {cwd} (exit {proc.returncode}); see the log")
 
 
-def _complete(tdir: Path, n_cells: int) -> bool:
+FOOTER = b"// ************************************************************************* //"
+FIELDS = ("U.air", "p", "alpha.air", "phi.air")
+
+
+def _file_complete(path: Path) -> bool:
+    """OpenFOAM ends every file it writes with a footer line: a file without one was cut."""
     try:
-        for name in ("U.air", "p", "alpha.air"):
-            openfoam.read_internal_field(tdir / name, n_cells, 3 if name == "U.air" else 1)
-        openfoam.read_cloud(tdir)
-    except openfoam.FoamReadError:
+        with open(path, "rb") as fh:
+            fh.seek(max(0, path.stat().st_size - 200))
+            return FOOTER in fh.read()
+    except OSError:
         return False
-    return True
+
+
+def time_complete(tdir: Path) -> bool:
+    """All fields and cloud files of a written time are there and whole."""
+    if not all(_file_complete(tdir / name) for name in FIELDS):
+        return False
+    cloud = tdir / "lagrangian" / openfoam.CLOUD
+    return all(_file_complete(f) for f in cloud.glob("*")) if cloud.is_dir() else True
+
+
+def _set_aside(tdir: Path, rundir: Path, log: TextIO) -> None:
+    aside = rundir / "incomplete" / tdir.relative_to(rundir)
+    aside.parent.mkdir(parents=True, exist_ok=True)
+    if aside.exists():
+        shutil.rmtree(aside)
+    shutil.move(str(tdir), str(aside))
+    log.write(f"moved incomplete time {tdir.relative_to(rundir)} to {aside}\n")
+
+
+def drop_incomplete_times(rundir: Path, log: TextIO) -> None:
+    """Set aside (never delete) written times that a kill left incomplete: in the case, and
+    in the processor directories every time not complete on *all* ranks."""
+    for t, tdir in reversed(openfoam.time_directories(rundir)):
+        if t == 0.0 or time_complete(tdir):
+            break
+        _set_aside(tdir, rundir, log)
+    procs = sorted(rundir.glob("processor*"))
+    if not procs:
+        return
+    per_rank = [{t: d for t, d in openfoam.time_directories(p)} for p in procs]
+    common = set.intersection(*(set(r) for r in per_rank))
+    good = {t for t in common if t == 0.0 or all(time_complete(r[t]) for r in per_rank)}
+    latest = max(good) if good else 0.0
+    for ranks in per_rank:
+        for t, d in ranks.items():
+            if t > latest:
+                _set_aside(d, rundir, log)
 
 
 def prepare(template: Path, rundir: Path, log: TextIO) -> dict[str, object]:
@@ -62,16 +103,7 @@ def prepare(template: Path, rundir: Path, log: TextIO) -> dict[str, object]:
                 f"{rundir} holds a run of a different case set-up than {template}; "
                 "refusing to overwrite it. Move it away (or delete it) to start afresh."
             )
-        n_cells = 1
-        for s in meta["shape"]:
-            n_cells *= int(s)
-        for t, tdir in reversed(openfoam.time_directories(rundir)):
-            if t == 0.0 or _complete(tdir, n_cells):
-                break
-            aside = rundir / "incomplete" / tdir.name
-            aside.parent.mkdir(exist_ok=True)
-            shutil.move(str(tdir), str(aside))
-            log.write(f"moved incomplete time {tdir.name} to {aside}\n")
+        drop_incomplete_times(rundir, log)
     else:
         shutil.copytree(template, rundir)
         _run(["blockMesh"], rundir, log)
