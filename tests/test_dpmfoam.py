@@ -124,3 +124,18 @@ def test_two_ranks_give_the_serial_solution(tmp_path, smoke):
     np.testing.assert_allclose(parallel.mean_slip(), serial.mean_slip(), rtol=1e-3, atol=1e-6)
     np.testing.assert_allclose(parallel.phi, serial.phi, atol=1e-9)
     assert dpmfoam.decomposition(case.shape, 2)[2] == 1
+
+
+def test_mppic_variant_runs_from_the_same_generator(tmp_path, smoke):
+    cfg, case = smoke
+    cfg = {**cfg, "backend": "mppic", "solver": {**cfg["solver"], "tasks": 1}}
+    p = plan.plan_case(case, cfg)
+    x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=1)
+    tmpl = dpmfoam.write_case(case, cfg, p, tmp_path / "tmpl", x, collisions=False)
+    props = (tmpl / "constant/kinematicCloudProperties").read_text()
+    assert "collisionModel  none" in props and "HarrisCrighton" in props
+    runner.run_case(tmpl, tmp_path / "run", tmp_path / "log.txt")
+    snap = openfoam.read_snapshot(tmp_path / "run", p.snapshot_times[-1])
+    assert snap.backend == "MPPICFoam"
+    assert snap.n_particles == case.n_particles
+    assert snap.u_g[..., 2].mean() > 0  # driven by the same pressure jump
