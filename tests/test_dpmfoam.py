@@ -98,6 +98,14 @@ def test_dpmfoam_runs_and_converts(tmp_path, smoke):
     trend = np.polyfit(z, pz, 1)[0] * len(pz)
     ramp = abs(dpmfoam.pressure_jump(case)) * case.material.rho_g
     assert abs(trend) < 0.05 * ramp
+    # phi mapped from the particles conserves their volume exactly (kernel, periodic)
+    from coarsedrag import coarsening
+
+    mapped = coarsening.grid_state(snap, "kernel").phi
+    exact = snap.n_particles * snap.particle_volume / case.box_volume
+    assert mapped.mean() == pytest.approx(exact, rel=1e-12)
+    # every particle inside the box
+    assert np.all((snap.x >= 0) & (snap.x < case.lengths))
     path = snapshot.write(tmp_path / "s.h5", snap)
     back = snapshot.read(path)
     assert np.array_equal(back.x, snap.x) and np.array_equal(back.u_g, snap.u_g)

@@ -75,10 +75,11 @@ def test_fast_lagrangian_matches_reference_and_parcel_one_is_lagrangian(resolved
     assert np.array_equal(p1[binning.SUMS].to_numpy(), lag[binning.SUMS].to_numpy())
 
 
-def test_parcels_match_a_brute_force_reference():
+@pytest.mark.parametrize(("n_p", "width"), [(8, 3), (27, 5), (8, 1)])
+def test_parcels_match_a_brute_force_reference(n_p, width):
     """Eq. 16 written out with cKDTree neighbours and explicit unwrapping."""
     s = random_snapshot(seed=12, shape=(5, 5, 6), n=800)
-    n_p, width, axis = 8, 3, 2
+    axis = 2
     edges = binning.bin_edges(0.02, 0.64)
     fast = coarsening.lagrangian_tables(
         s, [width], edges, parcel_sizes=(n_p,), resolved="trilinear"

@@ -327,6 +327,16 @@ def _heap_push(dist, idx, size, d, j):
 
 
 @njit(cache=True, inline="always")
+def _wrap(i, n):
+    """i mod n for -n <= i < 2n, without an integer division (the hot loop's main cost)."""
+    if i < 0:
+        return i + n
+    if i >= n:
+        return i - n
+    return i
+
+
+@njit(cache=True, inline="always")
 def _visit_bin(c, start, xs, order, lengths, half, qx, qy, qz, dist, idx, size):
     for m in range(start[c], start[c + 1]):
         dx = xs[m, 0] - qx
@@ -348,11 +358,112 @@ def _visit_bin(c, start, xs, order, lengths, half, qx, qy, qz, dist, idx, size):
     return size
 
 
+@njit(cache=True, inline="always")
+def _select(bd, bi, n, k):
+    """Reorder bd[:n] (and bi with it) so that its k smallest come first, the k-th at k-1
+    (quickselect, Hoare partition); returns that k-th smallest value."""
+    lo, hi = 0, n - 1
+    target = k - 1
+    while lo < hi:
+        mid = (lo + hi) // 2
+        # median of three as the pivot
+        a, b, c = bd[lo], bd[mid], bd[hi]
+        pivot = max(min(a, b), min(max(a, b), c))
+        i, j = lo, hi
+        while i <= j:
+            while bd[i] < pivot:
+                i += 1
+            while bd[j] > pivot:
+                j -= 1
+            if i <= j:
+                bd[i], bd[j] = bd[j], bd[i]
+                bi[i], bi[j] = bi[j], bi[i]
+                i += 1
+                j -= 1
+        if target <= j:
+            hi = j
+        elif target >= i:
+            lo = i
+        else:
+            break
+    return bd[target]
+
+
+@njit(cache=True, inline="always")
+def _scan_bin(c, start, xs, order, lengths, half, qx, qy, qz, bd, bi, n, tau, k):
+    """Append the particles of bin c closer than tau; tighten tau when the buffer fills."""
+    cap = bd.shape[0]
+    for m in range(start[c], start[c + 1]):
+        dx = xs[m, 0] - qx
+        dy = xs[m, 1] - qy
+        dz = xs[m, 2] - qz
+        if dx > half[0]:
+            dx -= lengths[0]
+        elif dx < -half[0]:
+            dx += lengths[0]
+        if dy > half[1]:
+            dy -= lengths[1]
+        elif dy < -half[1]:
+            dy += lengths[1]
+        if dz > half[2]:
+            dz -= lengths[2]
+        elif dz < -half[2]:
+            dz += lengths[2]
+        d2 = dx * dx + dy * dy + dz * dz
+        if d2 < tau:
+            if n == cap:
+                tau = _select(bd, bi, n, k)
+                n = k
+                if d2 >= tau:
+                    continue
+            bd[n] = d2
+            bi[n] = order[m]
+            n += 1
+    if n >= k and tau == np.inf:
+        tau = _select(bd, bi, n, k)
+        n = k
+    return n, tau
+
+
+@njit(cache=True, inline="always")
+def _heapsort(bd, bi, n):
+    """Sort bd[:n] ascending in place (and bi with it)."""
+    for root0 in range(n // 2 - 1, -1, -1):
+        root = root0
+        while True:
+            child = 2 * root + 1
+            if child >= n:
+                break
+            if child + 1 < n and bd[child + 1] > bd[child]:
+                child += 1
+            if bd[root] >= bd[child]:
+                break
+            bd[root], bd[child] = bd[child], bd[root]
+            bi[root], bi[child] = bi[child], bi[root]
+            root = child
+    for end in range(n - 1, 0, -1):
+        bd[0], bd[end] = bd[end], bd[0]
+        bi[0], bi[end] = bi[end], bi[0]
+        root = 0
+        while True:
+            child = 2 * root + 1
+            if child >= end:
+                break
+            if child + 1 < end and bd[child + 1] > bd[child]:
+                child += 1
+            if bd[root] >= bd[child]:
+                break
+            bd[root], bd[child] = bd[child], bd[root]
+            bi[root], bi[child] = bi[child], bi[root]
+            root = child
+
+
 @njit(cache=True, parallel=True, fastmath=True)
-def _knn(xs, order, start, queries, lengths, k, nbins, offsets, lower, cheb, nthreads):
-    """k nearest of each query. Bins are visited in order of their lower-bound distance
-    (``offsets``/``lower``, every offset of Chebyshev norm <= ``cheb``), stopping when the
-    next bound exceeds the k-th distance; beyond that, whole shells (sparse regions)."""
+def _knn(xs, order, start, queries, lengths, k, nbins, offsets, lower, cheb, nthreads, ordered):
+    """k nearest of each query (nearest first when ``ordered``). Bins are visited in order of
+    their lower-bound distance (``offsets``/``lower``: every offset of Chebyshev norm <=
+    ``cheb``) and only particles closer than the current k-th distance are kept, in a
+    buffer that quickselect trims; beyond ``cheb``, whole shells (very sparse regions)."""
     nq = queries.shape[0]
     out = np.empty((nq, k), np.int64)
     bw = lengths / nbins
@@ -366,24 +477,28 @@ def _knn(xs, order, start, queries, lengths, k, nbins, offsets, lower, cheb, nth
     max_shell = max(nbins[0], max(nbins[1], nbins[2])) // 2 + 1
     chunk = (nq + nthreads - 1) // nthreads
     for t in prange(nthreads):
-        dist = np.empty(k)
-        idx = np.empty(k, np.int64)
+        bd = np.empty(4 * k)
+        bi = np.empty(4 * k, np.int64)
         for q in range(t * chunk, min(nq, (t + 1) * chunk)):
-            size = 0
+            n = 0
+            tau = np.inf
             qx, qy, qz = queries[q, 0], queries[q, 1], queries[q, 2]
             cx = min(int(qx / bw[0]), nbins[0] - 1)
             cy = min(int(qy / bw[1]), nbins[1] - 1)
             cz = min(int(qz / bw[2]), nbins[2] - 1)
             done = False
             for o in range(offsets.shape[0]):
-                if size == k and lower[o] >= dist[0]:
+                if lower[o] >= tau:
                     done = True
                     break
                 c = (
-                    ((cx + offsets[o, 0]) % nbins[0]) * nbins[1] + (cy + offsets[o, 1]) % nbins[1]
-                ) * nbins[2] + (cz + offsets[o, 2]) % nbins[2]
-                size = _visit_bin(c, start, xs, order, lengths, half, qx, qy, qz, dist, idx, size)
-            if not done and not (size == k and dist[0] <= (cheb * bmin) ** 2):
+                    _wrap(cx + offsets[o, 0], nbins[0]) * nbins[1]
+                    + _wrap(cy + offsets[o, 1], nbins[1])
+                ) * nbins[2] + _wrap(cz + offsets[o, 2], nbins[2])
+                n, tau = _scan_bin(
+                    c, start, xs, order, lengths, half, qx, qy, qz, bd, bi, n, tau, k
+                )
+            if not done and not (tau <= (cheb * bmin) ** 2):
                 for shell in range(cheb + 1, max_shell + 1):
                     for ox in range(-shell, shell + 1):
                         for oy in range(-shell, shell + 1):
@@ -397,30 +512,31 @@ def _knn(xs, order, start, queries, lengths, k, nbins, offsets, lower, cheb, nth
                                 c = (
                                     ((cx + ox) % nbins[0]) * nbins[1] + (cy + oy) % nbins[1]
                                 ) * nbins[2] + (cz + oz) % nbins[2]
-                                size = _visit_bin(
-                                    c, start, xs, order, lengths, half, qx, qy, qz, dist, idx, size
+                                n, tau = _scan_bin(
+                                    c,
+                                    start,
+                                    xs,
+                                    order,
+                                    lengths,
+                                    half,
+                                    qx,
+                                    qy,
+                                    qz,
+                                    bd,
+                                    bi,
+                                    n,
+                                    tau,
+                                    k,
                                 )
-                    if size == k and dist[0] <= (shell * bmin) ** 2:
+                    if tau <= (shell * bmin) ** 2:
                         break
-            # heap sort in place: pop the largest to the end until the heap is empty
-            for end in range(size - 1, 0, -1):
-                dist[0], dist[end] = dist[end], dist[0]
-                idx[0], idx[end] = idx[end], idx[0]
-                pos = 0
-                while True:
-                    left = 2 * pos + 1
-                    if left >= end:
-                        break
-                    big = left
-                    if left + 1 < end and dist[left + 1] > dist[left]:
-                        big = left + 1
-                    if dist[pos] >= dist[big]:
-                        break
-                    dist[pos], dist[big] = dist[big], dist[pos]
-                    idx[pos], idx[big] = idx[big], idx[pos]
-                    pos = big
+            if n > k:
+                _select(bd, bi, n, k)
+                n = k
+            if ordered:
+                _heapsort(bd, bi, n)
             for m in range(k):
-                out[q, m] = idx[m] if m < size else -1
+                out[q, m] = bi[m] if m < n else -1
     return out
 
 
@@ -441,7 +557,7 @@ def _offset_table(nbins: np.ndarray, bw: np.ndarray, cheb: int):
 class NeighbourIndex:
     """A cell list over particle positions for repeated k-nearest queries."""
 
-    def __init__(self, x, lengths, k, per_bin: float = 2.5, cheb: int = 8):
+    def __init__(self, x, lengths, k, per_bin: float = 2.5, cheb: int = 16):
         self.x = np.ascontiguousarray(x, dtype=np.float64)
         self.lengths = np.asarray(lengths, dtype=np.float64)
         self.k = int(k)
@@ -456,8 +572,9 @@ class NeighbourIndex:
         self.cheb = int(cheb)
         self.offsets, self.lower = _offset_table(self.nbins, self.lengths / self.nbins, self.cheb)
 
-    def query(self, queries):
-        """Indices (Q, k) of the k nearest particles of each query point, nearest first."""
+    def query(self, queries, ordered: bool = True):
+        """Indices (Q, k) of the k nearest particles of each query point, nearest first
+        (``ordered=False``: the same k in no particular order, a little faster)."""
         if self.k > len(self.x):
             raise ValueError(f"k = {self.k} exceeds the {len(self.x)} particles")
         return _knn(
@@ -472,6 +589,7 @@ class NeighbourIndex:
             self.lower,
             self.cheb,
             numba.get_num_threads(),
+            bool(ordered),
         )
 
 
