@@ -64,18 +64,28 @@ def _body(path: Path) -> str:
     return text
 
 
-_LIST = re.compile(r"\n(\d+)\s*\n\(\s*\n")
+_LIST = re.compile(r"\n(\d+)\s*\(")
 
 
 def _list_block(text: str, path: Path, after: int = 0) -> tuple[int, str]:
+    """The count and the body of the first ``N ( ... )`` list after ``after``: either the
+    multi-line form, or the one-line form OpenFOAM writes for short lists (``1((0 0 1))``)."""
     m = _LIST.search(text, after)
     if not m:
         raise FoamReadError(f"{path}: no list found")
     n = int(m.group(1))
-    end = text.find("\n)", m.end() - 1)
-    if end < 0:
+    body_start = m.end()
+    newline = text.find("\n", body_start)
+    if text[body_start:newline].strip() == "":  # multi-line list
+        end = text.find("\n)", body_start - 1)
+        if end < 0:
+            raise FoamReadError(f"{path}: list of {n} entries is not closed (truncated file?)")
+        return n, text[body_start:end]
+    line = text[body_start : newline if newline >= 0 else len(text)]
+    close = line.rfind(")")
+    if close < 0:
         raise FoamReadError(f"{path}: list of {n} entries is not closed (truncated file?)")
-    return n, text[m.end() : end]
+    return n, line[:close]
 
 
 def _numbers(block: str, path: Path) -> NDArray[np.float64]:
