@@ -276,7 +276,8 @@ def lagrangian_tables(
         seeds = seeds[np.argsort(rank[seeds], kind="stable")]  # grid order: cache-friendly
         for lo in range(0, len(seeds), chunk):
             part = seeds[lo : lo + chunk]
-            nbr = index.query(snap.x[part])
+            # one parcel size: the k nearest need no order (nested sizes need it)
+            nbr = index.query(snap.x[part], ordered=len(sizes) > 1)
             for d in directions:
                 px, pv, pa = kernels.parcel_means(snap.x, snap.v, res[d], part, nbr, sizes, lengths)
                 for s_i, n_p in enumerate(sizes):
