@@ -76,6 +76,14 @@ def get_pictures():
     return expand(f"{RES}/figures/{{case}}_phi.png", case=CASES)
 
 
+def get_checks():
+    return expand(f"{RES}/checks/{{case}}.json", case=CASES)
+
+
+def get_check_figures():
+    return expand(f"{RES}/figures/{{case}}_checks.png", case=CASES)
+
+
 def get_final_outputs():
     return [f"{RES}/report.html", *get_case_tables()]
 

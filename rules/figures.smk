@@ -34,6 +34,26 @@ rule draw_picture:
         "../scripts/draw_picture.py"
 
 
+rule check_case:
+    input:
+        get_snapshots,
+    output:
+        json=f"{RES}/checks/{{case}}.json",
+        figure=report(
+            f"{RES}/figures/{{case}}_checks.png",
+            caption="report/checks.rst",
+            category="Checks",
+        ),
+    log:
+        f"{LOGS}/checks/{{case}}.log",
+    conda:
+        "../envs/analysis.yaml"
+    params:
+        case=get_case_name,
+    script:
+        "../scripts/check_case.py"
+
+
 rule figures:
     input:
         get_figures(),
@@ -42,9 +62,10 @@ rule figures:
 
 rule write_report:
     input:
-        figures=get_figures() + get_pictures(),
+        figures=get_figures() + get_pictures() + get_check_figures(),
         analysis=ANALYSIS,
         summary=f"{RES}/summary.json",
+        checks=get_checks(),
         runs=get_runs(),
     output:
         f"{RES}/report.html",

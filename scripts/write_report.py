@@ -11,4 +11,5 @@ report.write_html(
     analysis=[Path(p) for p in snakemake.input.analysis],
     summary=Path(snakemake.input.summary),
     runs=[Path(p) for p in snakemake.input.runs],
+    checks=[Path(p) for p in snakemake.input.checks],
 )

@@ -29,7 +29,7 @@ def test_single_particle_settles_at_the_wen_yu_terminal_velocity(tmp_path):
     cfg["analysis"]["filter_cells"] = [1]
     cfg["analysis"]["parcel_sizes"] = [1]
     cfg["solver"]["tasks"] = 1
-    cfg["schedule"] = {"warmup_tau": 5.0, "snapshot_every_tau": 0.5, "snapshots": 2}
+    cfg["schedule"] = {"warmup_tau": 5.0, "snapshot_every_tau": 0.5, "snapshots": 3}
     cfg = config.validate(cfg)
     case = config.cases(cfg)[0]
     assert case.n_particles == 1
@@ -48,9 +48,10 @@ def test_single_particle_settles_at_the_wen_yu_terminal_velocity(tmp_path):
     from scipy.optimize import brentq
 
     expected = brentq(residual, 1e-6, 5.0)
-    slips = []
+    slips, snaps = [], []
     for t in p.snapshot_times:
         s = openfoam.read_snapshot(tmp_path / "run", t)
+        snaps.append(s)
         ijk = np.floor(s.x[0] / s.spacing).astype(int)
         slips.append(s.u_g[tuple(ijk)][2] - s.v[0, 2])
         assert s.n_particles == 1 and np.all((s.x >= 0) & (s.x < s.lengths))
@@ -58,3 +59,10 @@ def test_single_particle_settles_at_the_wen_yu_terminal_velocity(tmp_path):
     assert slips[0] == pytest.approx(slips[-1], rel=0.02)  # settled, not still accelerating
     # Schiller-Naumann with the voidage of one particle: a little below the Stokes value
     assert expected < case.v_t
+    # the per-case checks see a steady state and a closed momentum budget: the drag
+    # recomputed as the solver computes it carries the particle's buoyant weight
+    from coarsedrag import checks
+
+    result = checks.case_checks(snaps, "cell")
+    assert result.steady, result.message
+    assert abs(result.budget_error) < 0.02, result.message

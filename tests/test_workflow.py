@@ -46,7 +46,7 @@ def test_paper_dry_run_lists_the_whole_study_fast(tmp_path):
     counts = job_counts(r.stdout + r.stderr)
     assert counts["generate_case"] == 9 and counts["run_solver"] == 9
     assert counts["convert_snapshot"] == 9 * 20 and counts["filter_snapshot"] == 9 * 20
-    assert counts["analyse"] == 1 and counts["draw_picture"] == 9
+    assert counts["analyse"] == 1 and counts["draw_picture"] == 9 and counts["check_case"] == 9
     assert counts["aggregate_case"] == 9
     assert elapsed < 10.0
 
@@ -122,7 +122,11 @@ def test_smoke_scene_end_to_end(tmp_path):
     # identity again, now through the analysis: width-1 Eulerian bins are exactly 1
     w1 = [r for r in summary["corrections"] if r["method"] == "eulerian" and r["filter_cells"] == 1]
     assert w1 and all(abs(r["ratio"] - 1) < 1e-9 for r in w1)
-    assert "<img" in (res / "report.html").read_text()
+    checked = json.loads((res / "checks" / f"{case.name}.json").read_text())
+    assert not checked["steady"] and checked["message"].startswith("WARNING")  # 3 steps only
+    assert (res / "figures" / f"{case.name}_checks.png").exists()
+    page = (res / "report.html").read_text()
+    assert "<img" in page and "steady state" in page
     run = json.loads((res / "simulate" / f"{case.name}.json").read_text())
     assert run["end_time"] > 0
     # a second invocation has nothing to do

@@ -400,3 +400,20 @@ def limits_by_froude(
         ax.legend(loc="best")
         plotted = pd.concat(rows) if rows else pd.DataFrame()
         return _save(fig, out_png, plotted)
+
+
+def checks_figure(times, slip, ratio, tau_p: float, out_png: Path, *, title: str = "") -> Path:
+    """Mean slip and drag / buoyant weight against t / tau_p (the per-case checks)."""
+    t = np.asarray(times) / tau_p
+    with plt.rc_context(STYLE):
+        fig, (a, b) = plt.subplots(2, 1, sharex=True, figsize=(5.0, 4.4))
+        a.plot(t, slip, "o-", ms=3)
+        a.set_ylabel("mean slip $w_z$ [m/s]")
+        a.set_title(title, fontsize=9)
+        b.plot(t, ratio, "s-", ms=3, color="C3")
+        b.axhline(1.0, color="k", lw=0.8, ls="--")
+        b.set_ylabel("drag / buoyant weight")
+        b.set_xlabel(r"$t / \tau_p$")
+        plotted = pd.DataFrame({"t_over_tau": t, "slip_z": slip, "drag_over_weight": ratio})
+        _save(fig, out_png, plotted)
+    return Path(out_png)

@@ -37,6 +37,7 @@ CAPTIONS = {
     "al.'s kappa = 3.1 and Igci & Sundaresan's limit (Fig. 8).",
     "limits": "Delta_f -> infinity limits for every Froude number, kappa fitted per Fr_p (Fig. 9).",
     "phi": "Solid fraction of the last snapshot, grey scale 0-0.64 (Fig. 2).",
+    "checks": "Mean slip and total drag over buoyant weight against t/tau_p (1 at steady state).",
 }
 
 
@@ -53,6 +54,7 @@ def write_html(
     analysis: Sequence[Path],
     summary: Path,
     runs: Sequence[Path],
+    checks: Sequence[Path] = (),
 ) -> Path:
     """Every figure with its caption, the kappa table, the corrections, runs and provenance."""
     tables = {Path(p).stem: pd.read_csv(p) for p in analysis if Path(p).stat().st_size > 1}
@@ -102,6 +104,13 @@ def write_html(
         ]
         live = corr[corr["n_used"] > 0]
         parts.append(live[cols].to_html(index=False, float_format=lambda v: f"{v:.4g}"))
+    parts.append("<h2>Per-case checks: steady state and momentum budget</h2><ul>")
+    for path in checks:
+        info = json.loads(Path(path).read_text())
+        parts.append(
+            f"<li><b>{html.escape(str(info['case']))}</b>: {html.escape(str(info['message']))}</li>"
+        )
+    parts.append("</ul>")
     parts.append("<h2>Solver runs</h2><ul>")
     for run in runs:
         info = json.loads(Path(run).read_text())

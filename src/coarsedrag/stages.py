@@ -284,3 +284,25 @@ def picture(path: Path, out: Path, cfg: Mapping[str, Any], name: str) -> Path:
         f"t = {snap.time:.4g} s ({snap.time / case.tau_p:.2f} $\\tau_p$)"
     )
     return pictures.phi_picture(snap, out, title)
+
+
+def check_case(
+    paths: Sequence[Path], cfg: Mapping[str, Any], name: str, out_json: Path, out_png: Path
+) -> dict[str, Any]:
+    """Steady state and momentum budget of one case, from its snapshots."""
+    from . import checks
+
+    case = config.case_by_name(cfg, name)
+    snaps = [snapshot.read(p) for p in paths]
+    result = checks.case_checks(snaps, cfg["solver"]["interpolation"]).to_dict()
+    result["case"] = name
+    _write_json(out_json, result)
+    plotting.checks_figure(
+        result["times"],
+        result["slip_z"],
+        result["drag_over_weight"],
+        case.tau_p,
+        out_png,
+        title=f"{name}: {result['message'][:60]}",
+    )
+    return result

@@ -1,0 +1,38 @@
+"""Steady-state detection and the solver-drag recomputation."""
+
+import numpy as np
+
+from coarsedrag import checks, physics
+
+from .conftest import random_snapshot
+
+
+def test_flat_noisy_series_is_steady_and_a_trend_is_not():
+    rng = np.random.default_rng(0)
+    flat = 0.2 + 0.002 * rng.standard_normal(20)
+    assert checks.steady_state(flat)[0]
+    rising = np.linspace(0.1, 0.2, 20)
+    ok, drift = checks.steady_state(rising)
+    assert not ok and drift > 0.5
+    assert not checks.steady_state([0.2, 0.2])[0]  # too few snapshots to say
+
+
+def test_solver_drag_is_model_b_wen_yu_with_cell_values():
+    s = random_snapshot(seed=4)
+    f = checks.solver_drag(s, "cell")
+    ijk = np.floor(s.x / s.spacing).astype(int)
+    ug = s.u_g[ijk[:, 0], ijk[:, 1], ijk[:, 2]]
+    phi = s.phi[ijk[:, 0], ijk[:, 1], ijk[:, 2]]
+    rel = ug - s.v
+    beta = physics.wen_yu_beta_openfoam(phi, np.linalg.norm(rel, axis=1), s.d_p, 1.3, 1.8e-5)
+    np.testing.assert_allclose(f, beta[:, None] * rel, rtol=1e-12)
+
+
+def test_case_checks_warn_when_not_steady():
+    snaps = [random_snapshot(seed=1) for _ in range(4)]
+    for k, s in enumerate(snaps):
+        s.v[:, 2] -= 0.1 * k  # particles still accelerating
+    result = checks.case_checks(snaps)
+    assert not result.steady and result.message.startswith("WARNING")
+    assert len(result.drag_over_weight) == 4 and np.all(np.isfinite(result.drag_over_weight))
+    assert result.to_dict()["times"] == [0.1] * 4
