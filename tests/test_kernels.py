@@ -142,3 +142,74 @@ def test_tables_invariant_under_periodic_shift_of_the_snapshot(seed, shift):
     assert np.array_equal(ka["count"].to_numpy(), kb["count"].to_numpy())
     np.testing.assert_allclose(ka["sum_num"], kb["sum_num"], rtol=1e-9, atol=1e-12)
     assert np.all(np.isfinite(ka[binning.SUMS].to_numpy()))
+
+
+def _lagrangian_brute_force(s, width, a=2):
+    """Eq. 15 with every filtered value summed directly over its box and interpolated by an
+    explicit trilinear loop: no library filter or interpolation involved."""
+    nx, ny, nz = s.shape
+    h = width // 2
+    st_ = coarsening.grid_state(s)  # mapped phi (its own tests check it) and the resolved state
+    phi, ug, p = st_.phi, st_.u_g, s.p_g
+
+    def box_mean(f, i, j, k):
+        acc = 0.0
+        for di in range(-h, h + 1):
+            for dj in range(-h, h + 1):
+                for dk in range(-h, h + 1):
+                    acc = acc + f[(i + di) % nx, (j + dj) % ny, (k + dk) % nz]
+        return acc / width**3
+
+    phi_f = np.zeros(s.shape)
+    ug_f = np.zeros((*s.shape, 3))
+    p_f = np.zeros(s.shape)
+    for i in range(nx):
+        for j in range(ny):
+            for k in range(nz):
+                phi_f[i, j, k] = box_mean(phi, i, j, k)
+                ug_f[i, j, k] = box_mean((1 - phi)[..., None] * ug, i, j, k) / (1 - phi_f[i, j, k])
+                p_f[i, j, k] = box_mean(p, i, j, k)
+    dpf = (np.roll(p_f, -1, axis=a) - np.roll(p_f, 1, axis=a)) / (2 * s.spacing[a])
+    dp = (np.roll(p, -1, axis=a) - np.roll(p, 1, axis=a)) / (2 * s.spacing[a])
+
+    def trilinear(f, x):
+        u = x / s.spacing - 0.5
+        base = np.floor(u).astype(int)
+        t = u - base
+        out = 0.0
+        for c in np.ndindex(2, 2, 2):
+            w = np.prod([t[m] if c[m] else 1 - t[m] for m in range(3)])
+            out = out + w * f[(base[0] + c[0]) % nx, (base[1] + c[1]) % ny, (base[2] + c[2]) % nz]
+        return out
+
+    from coarsedrag import physics
+
+    vp = s.particle_volume
+    force, slip, phis, beta_model = [], [], [], []
+    for xi, vi in zip(s.x, s.v, strict=True):
+        ug_i, phi_i, dp_i = trilinear(ug, xi), trilinear(phi, xi), trilinear(dp, xi)
+        rel = ug_i - vi
+        beta_i = physics.wen_yu_beta_particle(phi_i, np.linalg.norm(rel), s.d_p, 1.3, 1.8e-5)
+        ugf_i, phif_i, dpf_i = trilinear(ug_f, xi), trilinear(phi_f, xi), trilinear(dpf, xi)
+        force.append(beta_i * rel[a] - vp * dp_i + vp * dpf_i)
+        slip.append(ugf_i[a] - vi[a])
+        phis.append(phif_i)
+        beta_model.append(
+            physics.wen_yu_beta_particle(phif_i, np.linalg.norm(ugf_i - vi), s.d_p, 1.3, 1.8e-5)
+        )
+    return np.array(phis), np.array(force), np.array(slip), np.array(beta_model)
+
+
+@pytest.mark.parametrize("width", [1, 3, 5])
+def test_lagrangian_matches_an_independent_brute_force(width):
+    s = random_snapshot(seed=21, shape=(5, 6, 5), n=150)
+    edges = binning.bin_edges(0.02, 0.64)
+    phi, force, slip, beta = _lagrangian_brute_force(s, width)
+    samples = coarsening.Samples("lagrangian", width, 1, phi, {"z": force}, {"z": slip}, beta)
+    ref = binning.bin_samples(samples, edges, 3.0).sort_values("phi_lo").reset_index(drop=True)
+    fast = coarsening.lagrangian_tables(s, [width], edges, resolved="trilinear")
+    fast = fast[fast["method"] == "lagrangian"].sort_values("phi_lo").reset_index(drop=True)
+    for col in binning.SUMS:
+        np.testing.assert_allclose(
+            fast[col], ref[col], rtol=1e-10, atol=1e-10 * ref[col].abs().max()
+        )
