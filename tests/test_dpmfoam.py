@@ -147,3 +147,15 @@ def test_mppic_variant_runs_from_the_same_generator(tmp_path, smoke):
     assert snap.backend == "MPPICFoam"
     assert snap.n_particles == case.n_particles
     assert snap.u_g[..., 2].mean() > 0  # driven by the same pressure jump
+
+
+def test_a_graded_mesh_is_refused_by_name(tmp_path, smoke):
+    cfg, case = smoke
+    p = plan.plan_case(case, cfg)
+    x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=1)
+    d = dpmfoam.write_case(case, cfg, p, tmp_path / "c", x)
+    mesh = d / "system" / "blockMeshDict"
+    mesh.write_text(mesh.read_text().replace("simpleGrading (1 1 1)", "simpleGrading (1 1 3)"))
+    subprocess.run(["blockMesh"], cwd=d, capture_output=True, env=runner.foam_env(), check=True)
+    with pytest.raises(openfoam.FoamReadError, match=r"points: the grid is not uniform along z"):
+        openfoam.check_uniform_mesh(d, case.shape, np.asarray(case.lengths))

@@ -111,6 +111,8 @@ def write(
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.part-{os.getpid()}")
     opts: dict[str, Any] = {"compression": compression, "shuffle": True} if compression else {}
+    if compression == "gzip":
+        opts["compression_opts"] = 1  # level 1: nearly the size of the default, twice as fast
     try:
         with h5py.File(tmp, "w") as h5:
             h5.attrs.update(
