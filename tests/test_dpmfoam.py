@@ -132,6 +132,12 @@ def test_two_ranks_give_the_serial_solution(tmp_path, smoke):
     np.testing.assert_allclose(parallel.mean_slip(), serial.mean_slip(), rtol=1e-3, atol=1e-6)
     np.testing.assert_allclose(parallel.phi, serial.phi, atol=1e-9)
     assert dpmfoam.decomposition(case.shape, 2)[2] == 1
+    # the decomposed case read directly gives the same snapshot as its reconstruction
+    direct = openfoam.read_snapshot(tmp_path / "parallel", p.snapshot_times[-1], decomposed=True)
+    for name in ("phi", "u_g", "p_g", "v", "ids"):
+        np.testing.assert_array_equal(getattr(direct, name), getattr(parallel, name), err_msg=name)
+    # reconstructPar recomputes positions from barycentric coordinates: the last written digit
+    np.testing.assert_allclose(direct.x, parallel.x, rtol=0, atol=1e-13)
 
 
 def test_mppic_variant_runs_from_the_same_generator(tmp_path, smoke):

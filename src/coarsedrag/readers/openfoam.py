@@ -192,8 +192,48 @@ def check_uniform_mesh(case: Path, shape: tuple[int, int, int], lengths: np.ndar
             )
 
 
+def _decomposed_fields(
+    case: Path, tname: str, n_cells: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], CloudData]:
+    """alpha.air, U.air, p (global cell order) and the cloud of a decomposed case at ``tname``,
+    assembled from processor*/ with each rank's cellProcAddressing."""
+    alpha = np.full(n_cells, np.nan)
+    u = np.full((n_cells, 3), np.nan)
+    p = np.full(n_cells, np.nan)
+    clouds = []
+    procs = sorted(Path(case).glob("processor*"), key=lambda d: int(d.name[9:]))
+    if not procs:
+        raise FoamReadError(f"{case}: no processor* directories (not a decomposed case)")
+    for proc in procs:
+        addr_path = proc / "constant" / "polyMesh" / "cellProcAddressing"
+        k, block = _list_block(_body(addr_path), addr_path)
+        addr = _numbers(block, addr_path).astype(np.int64)
+        tdir = proc / tname
+        if not tdir.is_dir():
+            raise FoamReadError(f"{tdir}: missing (the ranks did not all write time {tname})")
+        alpha[addr] = read_internal_field(tdir / "alpha.air", k, 1)
+        u[addr] = read_internal_field(tdir / "U.air", k, 3).reshape(k, 3)
+        p[addr] = read_internal_field(tdir / "p", k, 1)
+        if (tdir / "lagrangian" / CLOUD / "positions").exists():
+            clouds.append(read_cloud(tdir))
+    if np.isnan(alpha).any():
+        raise FoamReadError(f"{case}: the processor directories do not cover every cell")
+    cloud = CloudData(
+        x=np.concatenate([c.x for c in clouds]),
+        v=np.concatenate([c.v for c in clouds]),
+        ids=np.concatenate([c.ids for c in clouds]),
+        d=np.concatenate([c.d for c in clouds]),
+    )
+    return alpha, u, p, cloud
+
+
 def read_snapshot(
-    case: Path, time: float, *, tolerance: float | None = None, check_mesh: bool = True
+    case: Path,
+    time: float,
+    *,
+    tolerance: float | None = None,
+    check_mesh: bool = True,
+    decomposed: bool = False,
 ) -> Snapshot:
     """The snapshot at ``time`` of a coarsedrag-generated, reconstructed case.
 
@@ -203,16 +243,26 @@ def read_snapshot(
     case = Path(case)
     meta = case_metadata(case)
     dt = float(meta["dt"])  # type: ignore[arg-type]
-    tdir = nearest_time(case, time, tolerance if tolerance is not None else 0.5 * dt)
+    where = (
+        sorted(case.glob("processor*"))[0] if decomposed and list(case.glob("processor*")) else case
+    )
+    tdir = nearest_time(where, time, tolerance if tolerance is not None else 0.5 * dt)
     shape = tuple(int(s) for s in meta["shape"])  # type: ignore[union-attr]
     lengths = np.asarray(meta["lengths"], dtype=np.float64)
     n_cells = int(np.prod(shape))
     spacing = lengths / np.asarray(shape)
     if check_mesh:
         check_uniform_mesh(case, shape, lengths)  # type: ignore[arg-type]
-    alpha = to_grid(read_internal_field(tdir / "alpha.air", n_cells, 1), shape)  # type: ignore[arg-type]
-    u_g = to_grid(read_internal_field(tdir / "U.air", n_cells, 3), shape)  # type: ignore[arg-type]
-    p_kin = to_grid(read_internal_field(tdir / "p", n_cells, 1), shape)  # type: ignore[arg-type]
+    if decomposed:
+        a_list, u_list, p_list, cloud = _decomposed_fields(case, tdir.name, n_cells)
+    else:
+        a_list = read_internal_field(tdir / "alpha.air", n_cells, 1)
+        u_list = read_internal_field(tdir / "U.air", n_cells, 3)
+        p_list = read_internal_field(tdir / "p", n_cells, 1)
+        cloud = read_cloud(tdir)
+    alpha = to_grid(a_list, shape)  # type: ignore[arg-type]
+    u_g = to_grid(u_list, shape)  # type: ignore[arg-type]
+    p_kin = to_grid(p_list, shape)  # type: ignore[arg-type]
     mat = meta["material"]
     assert isinstance(mat, dict)
     rho_g = float(mat["rho_g"])
@@ -221,7 +271,6 @@ def read_snapshot(
     slope = float(meta["pressure_jump"]) / lengths[2]  # type: ignore[arg-type]
     p_per = (p_kin - slope * z[None, None, :]) * rho_g
     p_per -= p_per.mean()
-    cloud = read_cloud(tdir)
     order = np.argsort(cloud.ids, kind="stable")
     x = np.mod(cloud.x[order], lengths)
     x[x >= lengths] = 0.0  # guard against round-up of mod at the upper face
@@ -241,5 +290,5 @@ def read_snapshot(
         v=cloud.v[order],
         ids=cloud.ids[order],
         backend=str(meta["application"]),
-        source=str(tdir.resolve()),
+        source=str((case / tdir.name).resolve()) + (" (decomposed)" if decomposed else ""),
     )
