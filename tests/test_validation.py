@@ -66,3 +66,42 @@ def test_single_particle_settles_at_the_wen_yu_terminal_velocity(tmp_path):
     result = checks.case_checks(snaps, "cell")
     assert result.steady, result.message
     assert abs(result.budget_error) < 0.02, result.message
+
+
+def test_homogeneous_suspension_slip_and_momentum_budget(tmp_path):
+    """660 particles at <phi> = 0.1 in the smoke box, 2 ranks, to 2 tau_p.
+
+    The slip the particles see (gas of their cell minus their velocity, what DPMFoam's drag
+    uses) settles within 5 % of the Wen-Yu (model-B) slip at <phi>, and the total drag carries
+    the buoyant weight of the solids within 2 %. The domain-mean slip is larger (about 25 %
+    here): particles drag the gas of their own 3 d_p cells with them -- the self-induced
+    velocity of point-particle CFD-DEM on fine grids, worth knowing when reading corrections.
+    """
+    from scipy.optimize import brentq
+
+    from coarsedrag import checks, filtering, packing
+
+    cfg = config.load("smoke")
+    cfg["solver"]["tasks"] = 2
+    cfg["schedule"] = {"warmup_tau": 1.5, "snapshot_every_tau": 0.25, "snapshots": 2}
+    cfg = config.validate(cfg)
+    case = config.cases(cfg)[0]
+    p = plan.plan_case(case, cfg)
+    x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=1)
+    tmpl = dpmfoam.write_case(case, cfg, p, tmp_path / "tmpl", x)
+    runner.run_case(tmpl, tmp_path / "run", tmp_path / "log.txt", tasks=2)
+    m = case.material
+    weight = physics.particle_volume(case.d_p) * (m.rho_p - m.rho_g) * m.gravity
+    expected = brentq(
+        lambda w: physics.wen_yu_beta_openfoam(case.phi, w, case.d_p, m.rho_g, m.mu_g) * w - weight,
+        1e-6,
+        5.0,
+    )
+    snaps = [openfoam.read_snapshot(tmp_path / "run", t) for t in p.snapshot_times]
+    local = np.mean(
+        [(filtering.interpolate(s.u_g, s.x, s.spacing, "cell") - s.v)[:, 2].mean() for s in snaps]
+    )
+    assert local == pytest.approx(expected, rel=0.05)
+    budget = checks.case_checks(snaps, "cell")
+    assert np.mean(budget.drag_over_weight) == pytest.approx(1.0, abs=0.02)
+    assert np.mean([s.mean_slip()[2] for s in snaps]) > local  # the self-induced velocity
