@@ -290,43 +290,6 @@ def _cell_list(x, lengths, nbins):
 
 
 @njit(cache=True, inline="always")
-def _heap_push(dist, idx, size, d, j):
-    """Max-heap of the k smallest (dist, idx); returns the new size."""
-    k = dist.shape[0]
-    if size < k:
-        pos = size
-        size += 1
-        dist[pos] = d
-        idx[pos] = j
-        while pos > 0:
-            parent = (pos - 1) // 2
-            if dist[parent] >= dist[pos]:
-                break
-            dist[parent], dist[pos] = dist[pos], dist[parent]
-            idx[parent], idx[pos] = idx[pos], idx[parent]
-            pos = parent
-        return size
-    if d >= dist[0]:
-        return size
-    dist[0] = d
-    idx[0] = j
-    pos = 0
-    while True:
-        left = 2 * pos + 1
-        if left >= k:
-            break
-        big = left
-        if left + 1 < k and dist[left + 1] > dist[left]:
-            big = left + 1
-        if dist[pos] >= dist[big]:
-            break
-        dist[pos], dist[big] = dist[big], dist[pos]
-        idx[pos], idx[big] = idx[big], idx[pos]
-        pos = big
-    return size
-
-
-@njit(cache=True, inline="always")
 def _wrap(i, n):
     """i mod n for -n <= i < 2n, without an integer division (the hot loop's main cost)."""
     if i < 0:
@@ -334,28 +297,6 @@ def _wrap(i, n):
     if i >= n:
         return i - n
     return i
-
-
-@njit(cache=True, inline="always")
-def _visit_bin(c, start, xs, order, lengths, half, qx, qy, qz, dist, idx, size):
-    for m in range(start[c], start[c + 1]):
-        dx = xs[m, 0] - qx
-        dy = xs[m, 1] - qy
-        dz = xs[m, 2] - qz
-        if dx > half[0]:
-            dx -= lengths[0]
-        elif dx < -half[0]:
-            dx += lengths[0]
-        if dy > half[1]:
-            dy -= lengths[1]
-        elif dy < -half[1]:
-            dy += lengths[1]
-        if dz > half[2]:
-            dz -= lengths[2]
-        elif dz < -half[2]:
-            dz += lengths[2]
-        size = _heap_push(dist, idx, size, dx * dx + dy * dy + dz * dz, order[m])
-    return size
 
 
 @njit(cache=True, inline="always")

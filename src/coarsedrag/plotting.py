@@ -74,6 +74,25 @@ def _points(ax, g: pd.DataFrame, x: str, color, label: str, style: str = "o-") -
     ax.plot(bad[x], bad["ratio"], "o", mfc="none", ms=3, color=GREY)
 
 
+def _intercepts(ax, g: pd.DataFrame, fmt: str, color, label: str, ms: float = 4) -> None:
+    """Delta_f -> infinity values: reliable bins with their intervals, the rest hollow grey."""
+    good, bad = g[g["reliable"].astype(bool)], g[~g["reliable"].astype(bool)]
+    err = np.vstack(
+        [good["intercept"] - good["intercept_lo"], good["intercept_hi"] - good["intercept"]]
+    )
+    ax.errorbar(
+        good["phi_mean"],
+        good["intercept"],
+        yerr=np.clip(err, 0, None),
+        fmt=fmt,
+        color=color,
+        ms=ms,
+        capsize=2,
+        label=label,
+    )
+    ax.plot(bad["phi_mean"], bad["intercept"], fmt, mfc="none", color=GREY, ms=ms)
+
+
 def _grey_handle(handles: list, labels: list) -> None:
     handles.append(plt.Line2D([], [], ls="", marker="o", mfc="none", color=GREY))
     labels.append("too few samples")
@@ -291,22 +310,7 @@ def limit_vs_phi(
         for method, n_p, color, marker, label in series:
             g = sel[(sel["method"] == method) & (sel["n_p"] == n_p)]
             g = g[np.isfinite(g["intercept"])].sort_values("phi_lo")
-            good = g[g["reliable"].astype(bool)]
-            err = np.vstack(
-                [good["intercept"] - good["intercept_lo"], good["intercept_hi"] - good["intercept"]]
-            )
-            ax.errorbar(
-                good["phi_mean"],
-                good["intercept"],
-                yerr=np.clip(err, 0, None),
-                fmt=marker,
-                color=color,
-                ms=4,
-                capsize=2,
-                label=label,
-            )
-            bad = g[~g["reliable"].astype(bool)]
-            ax.plot(bad["phi_mean"], bad["intercept"], marker, mfc="none", color=GREY, ms=4)
+            _intercepts(ax, g, marker, color, label)
             k = kappa[(kappa["method"] == method) & (kappa["n_p"] == n_p)] if len(kappa) else kappa
             if len(k):
                 kv, klo, khi = (float(k[c].iloc[0]) for c in ("kappa", "kappa_lo", "kappa_hi"))
@@ -362,20 +366,7 @@ def limits_by_froude(
         colors = plt.cm.viridis(np.linspace(0.0, 0.85, max(1, len(frs))))
         for color, fr in zip(colors, frs, strict=False):
             g = sel[(sel["Fr_p"] == fr) & np.isfinite(sel["intercept"])].sort_values("phi_lo")
-            good = g[g["reliable"].astype(bool)]
-            err = np.vstack(
-                [good["intercept"] - good["intercept_lo"], good["intercept_hi"] - good["intercept"]]
-            )
-            ax.errorbar(
-                good["phi_mean"],
-                good["intercept"],
-                yerr=np.clip(err, 0, None),
-                fmt="o",
-                color=color,
-                ms=3,
-                capsize=2,
-                label=f"Fr$_p$ = {fr:.1f}",
-            )
+            _intercepts(ax, g, "o", color, f"Fr$_p$ = {fr:.1f}", ms=3)
             k = (
                 kappa[(kappa["Fr_p"] == fr) & (kappa["method"] == method) & (kappa["n_p"] == 1)]
                 if len(kappa)
