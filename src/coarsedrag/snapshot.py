@@ -156,10 +156,21 @@ def write(
     return path
 
 
-def _need(group: h5py.Group, name: str, where: str) -> NDArray[Any]:
+def _need(group: h5py.Group, name: str, where: str, integer: bool = False) -> NDArray[Any]:
+    """A numeric dataset, converted: float64, or int64 with ``integer`` (then every value must
+    be a whole finite number)."""
+    full = f"{group.name.rstrip('/')}/{name}"
     if name not in group:
-        raise SnapshotError(f"{where}: missing dataset {group.name.rstrip('/')}/{name}")
-    return np.asarray(group[name][...])
+        raise SnapshotError(f"{where}: missing dataset {full}")
+    data = np.asarray(group[name][...])
+    if not (np.issubdtype(data.dtype, np.floating) or np.issubdtype(data.dtype, np.integer)):
+        raise SnapshotError(f"{where}: dataset {full} has dtype {data.dtype}, expected numbers")
+    if not integer:
+        return data.astype(np.float64)
+    if np.issubdtype(data.dtype, np.floating):
+        if not np.all(np.isfinite(data)) or np.any(data != np.round(data)):
+            raise SnapshotError(f"{where}: dataset {full} must hold whole numbers (ids)")
+    return data.astype(np.int64)
 
 
 def read(path: str | Path) -> Snapshot:
@@ -201,13 +212,13 @@ def read(path: str | Path) -> Snapshot:
                 gravity=np.asarray(h5.attrs["gravity"], dtype=np.float64),
                 origin=np.asarray(g["origin"], dtype=np.float64),
                 spacing=np.asarray(g["spacing"], dtype=np.float64),
-                phi=_need(f, "phi", where).astype(np.float64),
-                u_g=_need(f, "u_g", where).astype(np.float64),
-                p_g=_need(f, "p_g", where).astype(np.float64),
-                x=_need(p, "x", where).astype(np.float64),
-                v=_need(p, "v", where).astype(np.float64),
-                ids=_need(p, "id", where).astype(np.int64),
-                f_drag=_need(p, "f_drag", where).astype(np.float64) if "f_drag" in p else None,
+                phi=_need(f, "phi", where),
+                u_g=_need(f, "u_g", where),
+                p_g=_need(f, "p_g", where),
+                x=_need(p, "x", where),
+                v=_need(p, "v", where),
+                ids=_need(p, "id", where, integer=True),
+                f_drag=_need(p, "f_drag", where) if "f_drag" in p else None,
                 backend=str(h5.attrs["backend"]),
                 source=str(h5.attrs["source"]),
                 extra_attrs=extra,
