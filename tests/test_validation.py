@@ -105,6 +105,18 @@ def test_homogeneous_suspension_slip_and_momentum_budget(tmp_path):
     budget = checks.case_checks(snaps, "cell")
     assert np.mean(budget.drag_over_weight) == pytest.approx(1.0, abs=0.02)
     assert np.mean([s.mean_slip()[2] for s in snaps]) > local  # the self-induced velocity
+    # the drag recomputed from the snapshot as the solver computes it matches what the solver
+    # itself transferred to the gas in that step (kinematicCloud:UTrans), in total and per cell
+    s = snaps[-1]
+    transfer = -openfoam.read_momentum_transfer(tmp_path / "run", p.snapshot_times[-1]) / p.dt
+    drag = checks.solver_drag(s, "cell")
+    assert drag[:, 2].sum() == pytest.approx(transfer[..., 2].sum(), rel=0.01)
+    ijk = np.floor(s.x / s.spacing).astype(int)
+    per_cell = np.zeros(s.shape)
+    np.add.at(per_cell, (ijk[:, 0], ijk[:, 1], ijk[:, 2]), drag[:, 2])
+    # per cell less closely: during the step's collision sub-cycles particles change cells
+    rms = np.sqrt(np.mean((per_cell - transfer[..., 2]) ** 2) / np.mean(transfer[..., 2] ** 2))
+    assert rms < 0.2, rms
 
 
 @pytest.mark.parametrize(

@@ -83,6 +83,10 @@ def convert(rundir: Path, index: int, out: Path, scene: str) -> Path:
     times = meta["snapshot_times"]
     assert isinstance(times, list)
     snap = openfoam.read_snapshot(rundir, float(times[index - 1]))
+    # DPMFoam does not write the drag per particle: recompute it as the solver does
+    from . import checks
+
+    snap.f_drag = checks.solver_drag(snap, str(meta.get("interpolation", "cell")))
     snap.extra_attrs.update({"scene": scene, "case": str(meta["case"]), "snapshot": index})
     return snapshot.write(out, snap)
 

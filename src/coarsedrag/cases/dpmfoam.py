@@ -372,6 +372,7 @@ def write_case(
         "tsuji_alpha": physics.tsuji_alpha(m.restitution) if collisions else None,
         "plan": list(plan.reasons),
         "material": {k: getattr(m, k) for k in m.__dataclass_fields__},
+        "interpolation": cfg["solver"]["interpolation"],
     }
     (d / "coarsedrag.json").write_text(json.dumps(meta, indent=2))
     return d

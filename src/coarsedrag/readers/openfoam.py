@@ -292,3 +292,19 @@ def read_snapshot(
         backend=str(meta["application"]),
         source=str((case / tdir.name).resolve()) + (" (decomposed)" if decomposed else ""),
     )
+
+
+def read_momentum_transfer(case: Path, time: float) -> NDArray[np.float64]:
+    """Per-cell ``kinematicCloud:UTrans`` [kg m/s] of the step that ended at ``time``, on the
+    grid [ix, iy, iz, 3]: the momentum the cloud gave the gas (divide by -dt for the drag
+    the gas exerted on the particles of each cell)."""
+    case = Path(case)
+    meta = case_metadata(case)
+    shape = tuple(int(s) for s in meta["shape"])  # type: ignore[union-attr]
+    tdir = nearest_time(case, time, 0.5 * float(meta["dt"]))  # type: ignore[arg-type]
+    path = tdir / f"{CLOUD}:UTrans"
+    text = _body(path)
+    n, block = _list_block(text, path, text.find("value"))
+    if n != int(np.prod(shape)):
+        raise FoamReadError(f"{path}: {n} values for {int(np.prod(shape))} cells")
+    return to_grid(_numbers(block, path).reshape(n, 3), shape)  # type: ignore[arg-type]
