@@ -36,6 +36,7 @@ solver:
   impact_speed_vt: 2.0      # expected impact speed, in terminal velocities
   write_format: ascii
   seed: 1                   # initial particle positions
+  packing: liggghts         # liggghts (insert/pack, shaken) | random (numpy fallback)
 
 analysis:
   filter_cells: [3, 5, 7]   # box filter widths in cells (odd); Delta_f = n * cell
@@ -47,3 +48,6 @@ analysis:
   phi_max: 0.587            # Parmentier phi_max
   min_bin_count: 30         # bins with fewer samples are flagged
   min_slip: 1.0e-6          # |filtered slip| below this [m/s]: sample counted, excluded from sum_num
+  resolved_interpolation: solver  # gas at particles for the resolved drag: solver | cell | trilinear
+  parcel_seed_fraction: 1.0 # share of particles seeding a parcel (speed/accuracy knob)
+  parcel_seed: 0

@@ -61,7 +61,10 @@ properties:
       cfl: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.3}
       collision_resolution_steps: {type: integer, minimum: 5, default: 12}
       impact_speed_vt: {type: number, exclusiveMinimum: 0, default: 2.0}
-      write_format: {enum: [ascii, binary], default: ascii}
+      write_format:
+        enum: [ascii]
+        default: ascii
+        description: "binary output is not read yet: refused up front, not after the run"
       seed: {type: integer, minimum: 0, default: 1}
       packing:
         enum: [liggghts, random]
