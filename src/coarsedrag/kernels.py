@@ -367,36 +367,30 @@ def _scan_bin(c, start, xs, order, lengths, half, qx, qy, qz, bd, bi, n, tau, k)
 
 
 @njit(cache=True, inline="always")
+def _sift_down(bd, bi, root, end):
+    """Restore the max-heap property of bd[:end] below ``root`` (bi follows bd)."""
+    while True:
+        child = 2 * root + 1
+        if child >= end:
+            return
+        if child + 1 < end and bd[child + 1] > bd[child]:
+            child += 1
+        if bd[root] >= bd[child]:
+            return
+        bd[root], bd[child] = bd[child], bd[root]
+        bi[root], bi[child] = bi[child], bi[root]
+        root = child
+
+
+@njit(cache=True, inline="always")
 def _heapsort(bd, bi, n):
     """Sort bd[:n] ascending in place (and bi with it)."""
-    for root0 in range(n // 2 - 1, -1, -1):
-        root = root0
-        while True:
-            child = 2 * root + 1
-            if child >= n:
-                break
-            if child + 1 < n and bd[child + 1] > bd[child]:
-                child += 1
-            if bd[root] >= bd[child]:
-                break
-            bd[root], bd[child] = bd[child], bd[root]
-            bi[root], bi[child] = bi[child], bi[root]
-            root = child
+    for root in range(n // 2 - 1, -1, -1):
+        _sift_down(bd, bi, root, n)
     for end in range(n - 1, 0, -1):
         bd[0], bd[end] = bd[end], bd[0]
         bi[0], bi[end] = bi[end], bi[0]
-        root = 0
-        while True:
-            child = 2 * root + 1
-            if child >= end:
-                break
-            if child + 1 < end and bd[child + 1] > bd[child]:
-                child += 1
-            if bd[root] >= bd[child]:
-                break
-            bd[root], bd[child] = bd[child], bd[root]
-            bi[root], bi[child] = bi[child], bi[root]
-            root = child
+        _sift_down(bd, bi, 0, end)
 
 
 @njit(cache=True, parallel=True, fastmath=True)
