@@ -7,7 +7,8 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 SNAKEMAKE := $(VENV)/bin/snakemake
 STAMP := $(VENV)/.installed
-APT_PACKAGES := openfoam liggghts openmpi-bin
+# libgl1, libegl1, libxrender1: what VTK needs to render the pictures off-screen
+APT_PACKAGES := openfoam liggghts openmpi-bin libgl1 libegl1 libxrender1
 CORES ?= 2
 export WM_PROJECT_DIR ?= /usr/share/openfoam
 export PYTHONDONTWRITEBYTECODE := 1
