@@ -30,7 +30,7 @@ properties:
       required: [d_p, phi]
       properties:
         d_p: {type: number, exclusiveMinimum: 0, description: "particle diameter, m"}
-        phi: {type: number, exclusiveMinimum: 0, description: domain-averaged solid fraction}
+        phi: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: domain-averaged solid fraction}
   domain:
     type: object
     additionalProperties: false
@@ -38,10 +38,10 @@ properties:
     properties:
       size_dp:
         type: array
-        items: {type: number, exclusiveMinimum: 0}
+        items: {type: number, exclusiveMinimum: 0, maximum: 100000}
         minItems: 3
         maxItems: 3
-      cell_dp: {type: number, exclusiveMinimum: 0}
+      cell_dp: {type: number, exclusiveMinimum: 0, maximum: 1000}
   schedule:
     type: object
     additionalProperties: false

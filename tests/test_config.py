@@ -138,3 +138,15 @@ def test_case_id_and_derived_values():
     c = config.case_by_name(cfg, "d150_phi0.100")
     assert c.lengths[2] == pytest.approx(960 * 150e-6)
     assert c.n_particles == pytest.approx(10.56e6, rel=1e-3)
+
+
+def test_non_finite_and_huge_numbers_are_refused(demo):
+    demo["domain"]["size_dp"][0] = float("inf")
+    demo["cases"][0]["phi"] = float("nan")
+    problems, _ = _problems(demo)
+    assert any(p.startswith("domain.size_dp.0") and "finite" in p for p in problems)
+    assert any(p.startswith("cases.0.phi") and "finite" in p for p in problems)
+    demo = config.load()
+    demo["domain"]["size_dp"][0] = 1.5e305  # found by the fuzz test: used to overflow
+    problems, _ = _problems(demo)
+    assert any(p.startswith("domain.size_dp.0") for p in problems)

@@ -59,7 +59,7 @@ def synthetic_tables(seed, snapshots=20, rho=0.5, sigma=0.03):
 
 def run(seed, n_boot=200):
     st = fitting.stack(synthetic_tables(seed))
-    corr, reps, _ = fitting.correction_table(st, n_boot=n_boot, seed=seed, min_count=10)
+    corr, reps = fitting.correction_table(st, n_boot=n_boot, seed=seed, min_count=10)
     ext = fitting.extrapolate(corr, reps)
     return corr, ext, fitting.fit_kappa(ext, reps, fitting.interval_of(corr, 0.95))
 
@@ -71,7 +71,7 @@ def test_extrapolation_recovers_the_prescribed_limit_without_noise():
         exact = true_ratio(t["filter_dp"].to_numpy(), centres.to_numpy())
         t["sum_num"] = t["sum_den"] * exact
     st = fitting.stack(tables)
-    corr, reps, _ = fitting.correction_table(st, n_boot=20)
+    corr, reps = fitting.correction_table(st, n_boot=20)
     ext = fitting.extrapolate(corr, reps)
     phi = ext["phi_mean"].to_numpy()
     np.testing.assert_allclose(
@@ -120,6 +120,6 @@ def test_autocorrelation_time_and_block_length():
 def test_bootstrap_weights_resample_whole_snapshots_per_case():
     tables = synthetic_tables(2, snapshots=6)
     st = fitting.stack({"a": tables["case"], "b": tables["case"][:4]})
-    w = fitting.bootstrap_weights(st, 50, block=2, seed=0)
+    w = fitting.bootstrap_weights(st, 50, seed=0)
     assert w.shape == (50, 10)
     assert np.all(w[:, :6].sum(axis=1) == 6) and np.all(w[:, 6:].sum(axis=1) == 4)

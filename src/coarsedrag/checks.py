@@ -72,7 +72,8 @@ def case_checks(
         times.append(float(s.time))
         slips.append(float(s.mean_slip()[2]))
         weight = s.n_particles * s.particle_volume * (s.rho_p - s.rho_g) * abs(s.gravity[2])
-        ratios.append(float(solver_drag(s, interpolation)[:, 2].sum() / weight))
+        drag = s.f_drag if s.f_drag is not None else solver_drag(s, interpolation)
+        ratios.append(float(drag[:, 2].sum() / weight))
     steady, drift = steady_state(slips, tolerance)
     window = ratios[len(ratios) // 2 :] if steady else ratios[-1:]
     budget = float(np.mean(window) - 1.0)

@@ -22,7 +22,6 @@ from . import physics
 
 ROOT = Path(__file__).resolve().parents[2]
 SCHEMA_PATH = ROOT / "config" / "schema.yaml"
-BACKENDS = ("dpmfoam", "mppic", "cfdem")
 #: Densest initial packing the packers reach reliably (LIGGGHTS insert/pack with shaking
 #: places 0.3 in a few passes and fails near 0.35).
 PACKING_LIMIT = 0.3
@@ -84,6 +83,23 @@ def _fill_defaults(cfg: dict[str, Any], sch: Mapping[str, Any]) -> None:
                 _fill_defaults(cfg[key], sub)
 
 
+def _non_finite(tree: Any, where: str = "") -> list[tuple[str, float]]:
+    """(key path, value) of every NaN or infinite number in a nested config."""
+    if isinstance(tree, float) and not math.isfinite(tree):
+        return [(where or "(top level)", tree)]
+    items = (
+        tree.items()
+        if isinstance(tree, dict)
+        else enumerate(tree)
+        if isinstance(tree, list)
+        else ()
+    )
+    out: list[tuple[str, float]] = []
+    for key, value in items:
+        out += _non_finite(value, f"{where}.{key}" if where else str(key))
+    return out
+
+
 def _where(error: jsonschema.ValidationError) -> str:
     return ".".join(str(p) for p in error.absolute_path) or "(top level)"
 
@@ -102,14 +118,15 @@ def validate(cfg: Mapping[str, Any], source: str = "config") -> dict[str, Any]:
     """
     out = copy.deepcopy(dict(cfg))
     sch = schema()
-    problems = [
+    problems = [f"{where}: {value!r} is not a finite number" for where, value in _non_finite(out)]
+    problems += [
         f"{_where(e)}: {e.message}"
         for e in sorted(jsonschema.Draft202012Validator(sch).iter_errors(out), key=str)
     ]
     _fill_defaults(out, sch)
     try:
         problems += semantic_problems(out)
-    except (KeyError, TypeError, ValueError, AttributeError, ZeroDivisionError):
+    except (KeyError, TypeError, ValueError, AttributeError, ZeroDivisionError, OverflowError):
         if not problems:  # a schema-valid config must never break the semantic checks
             raise
     if problems:

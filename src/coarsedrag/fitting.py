@@ -150,17 +150,14 @@ class Interval:
         return estimate - half, estimate + half
 
 
-def bootstrap_weights(st: Stack, n_boot: int, block: int, seed: int = 0) -> np.ndarray:
-    """(n_boot, snapshots) counts of each snapshot in each moving-block replicate."""
+def bootstrap_weights(st: Stack, n_boot: int, seed: int = 0) -> np.ndarray:
+    """(n_boot, snapshots) counts: each replicate resamples each case's snapshots with
+    replacement (the time correlation is accounted for by :class:`Interval`)."""
     rng = np.random.default_rng(seed)
     w = np.zeros((n_boot, st.n_snapshots))
     for c in np.unique(st.case_of_snapshot):
         cols = np.flatnonzero(st.case_of_snapshot == c)
-        n = cols.size
-        b = min(block, n)
-        n_blocks = int(np.ceil(n / b))
-        starts = rng.integers(0, n - b + 1, size=(n_boot, n_blocks))
-        picks = (starts[..., None] + np.arange(b)).reshape(n_boot, -1)[:, :n]
+        picks = rng.integers(0, cols.size, size=(n_boot, cols.size))
         for r in range(n_boot):
             np.add.at(w[r], cols[picks[r]], 1.0)
     return w
@@ -189,11 +186,11 @@ def ratios(st: Stack, weights: np.ndarray | None = None) -> dict[str, np.ndarray
 
 def correction_table(
     st: Stack, *, n_boot: int = 400, level: float = 0.95, min_count: int = 30, seed: int = 0
-) -> tuple[pd.DataFrame, np.ndarray, np.ndarray]:
-    """Per-bin corrections with bootstrap intervals; also returns the replicate ratios and
-    the weights used (for the extrapolation and kappa, which must use the same replicates)."""
+) -> tuple[pd.DataFrame, np.ndarray]:
+    """Per-bin corrections with intervals; also returns the replicate ratios (rows x replicates),
+    which the extrapolation and kappa reuse so that all intervals share the replicates."""
     interval = Interval(correlation_time(st), st.n_snapshots, level)
-    w = bootstrap_weights(st, n_boot, 1, seed)
+    w = bootstrap_weights(st, n_boot, seed)
     full = ratios(st)
     reps = ratios(st, w)
     ci_lo, ci_hi = interval.bounds(full["ratio"], reps["ratio"])
@@ -207,7 +204,7 @@ def correction_table(
     out["reliable"] = out["n_used"] >= min_count
     out["tau_int"] = interval.tau
     out["snapshots"] = st.n_snapshots
-    return out, reps["ratio"], w
+    return out, reps["ratio"]
 
 
 def inverse_width(filter_dp: np.ndarray) -> np.ndarray:
@@ -240,7 +237,8 @@ def extrapolate(corr: pd.DataFrame, reps: np.ndarray, level: float = 0.95) -> pd
         cb = pinv @ yb
         ilo, ihi = interval.bounds(np.asarray(coef[0]), cb[0]) if ok else (np.nan, np.nan)
         resid = y - a @ coef if ok else np.full(3, np.nan)
-        se = float(np.sqrt(np.sum(resid**2) / 1.0 * np.linalg.inv(a.T @ a)[0, 0])) if ok else np.nan
+        dof = 3 - 2  # three widths, two line parameters
+        se = float(np.sqrt(np.sum(resid**2) / dof * np.linalg.inv(a.T @ a)[0, 0])) if ok else np.nan
         rows.append(
             dict(zip(group_keys, key, strict=True))
             | {

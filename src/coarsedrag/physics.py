@@ -184,12 +184,6 @@ def hertz_contact_time(d_p: float, mat: Material, impact_speed: float) -> float:
     return 2.868 * (m_star**2 / (r_star * y_star**2 * impact_speed)) ** 0.2
 
 
-def rayleigh_time(d_p: float, mat: Material) -> float:
-    """Rayleigh wave time pi r sqrt(rho/G) / (0.1631 nu + 0.8766) [s]."""
-    shear = mat.young / (2.0 * (1.0 + mat.poisson))
-    return math.pi * (d_p / 2.0) * math.sqrt(mat.rho_p / shear) / (0.1631 * mat.poisson + 0.8766)
-
-
 def tsuji_restitution(alpha: float) -> float:
     """Coefficient of restitution of OpenFOAM's pairSpringSliderDashpot for damping ``alpha``.
 

@@ -15,7 +15,6 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
 
 from .snapshot import Snapshot  # noqa: E402
 
@@ -73,14 +72,3 @@ def phi_picture(snap: Snapshot, out: Path, title: str = "") -> Path:
     fig.savefig(out, dpi=130)
     plt.close(fig)
     return out
-
-
-def phi_statistics(snap: Snapshot) -> dict[str, float]:
-    """Numbers that say whether a picture shows structure: mean, spread and extremes of phi."""
-    return {
-        "mean": float(snap.phi.mean()),
-        "std": float(snap.phi.std()),
-        "min": float(snap.phi.min()),
-        "max": float(snap.phi.max()),
-        "cells_above_0.3": float(np.mean(snap.phi > 0.3)),
-    }

@@ -93,6 +93,17 @@ def _intercepts(ax, g: pd.DataFrame, fmt: str, color, label: str, ms: float = 4)
     ax.plot(bad["phi_mean"], bad["intercept"], fmt, mfc="none", color=GREY, ms=ms)
 
 
+def _finish_limits(fig, ax, title: str, rows: list, out_png: Path) -> pd.DataFrame:
+    """Axes, legend and files of the Delta_f -> infinity figures (Figs. 8 and 9)."""
+    ax.set_xlim(0.0, 0.6)
+    ax.set_ylim(0.0, 1.1)
+    ax.set_xlabel(PHI_LABEL)
+    ax.set_ylabel(r"$\Delta_f \to \infty$ correction")
+    ax.set_title(title, fontsize=9)
+    ax.legend(loc="best")
+    return _save(fig, out_png, pd.concat(rows) if rows else pd.DataFrame())
+
+
 def _grey_handle(handles: list, labels: list) -> None:
     handles.append(plt.Line2D([], [], ls="", marker="o", mfc="none", color=GREY))
     labels.append("too few samples")
@@ -337,14 +348,7 @@ def limit_vs_phi(
             color="C2",
             label=r"Igci & Sundaresan (2011), $\Delta_f \to \infty$",
         )
-        ax.set_xlim(0.0, 0.6)
-        ax.set_ylim(0.0, 1.1)
-        ax.set_xlabel(PHI_LABEL)
-        ax.set_ylabel(r"$\Delta_f \to \infty$ correction")
-        ax.set_title(title, fontsize=9)
-        ax.legend(loc="best")
-        plotted = pd.concat(rows) if rows else pd.DataFrame()
-        return _save(fig, out_png, plotted)
+        return _finish_limits(fig, ax, title, rows, out_png)
 
 
 def limits_by_froude(
@@ -383,14 +387,9 @@ def limits_by_froude(
                     label=rf"$\kappa$ = {kv:.2f}",
                 )
             rows.append(g)
-        ax.set_xlim(0.0, 0.6)
-        ax.set_ylim(0.0, 1.1)
-        ax.set_xlabel(PHI_LABEL)
-        ax.set_ylabel(r"$\Delta_f \to \infty$ correction")
-        ax.set_title(f"{METHOD_TITLES[method]}: limits per Froude number", fontsize=9)
-        ax.legend(loc="best")
-        plotted = pd.concat(rows) if rows else pd.DataFrame()
-        return _save(fig, out_png, plotted)
+        return _finish_limits(
+            fig, ax, f"{METHOD_TITLES[method]}: limits per Froude number", rows, out_png
+        )
 
 
 def checks_figure(times, slip, ratio, tau_p: float, out_png: Path, *, title: str = "") -> Path:

@@ -166,7 +166,7 @@ def analyse(
     for group, tables in sorted(groups.items()):
         case = config.case_by_name(cfg, next(iter(tables)))
         st = fitting.stack(tables)
-        corr, reps, _ = fitting.correction_table(st, n_boot=n_boot, min_count=ana["min_bin_count"])
+        corr, reps = fitting.correction_table(st, n_boot=n_boot, min_count=ana["min_bin_count"])
         ext = fitting.extrapolate(corr, reps)
         kap = fitting.fit_kappa(ext, reps, fitting.interval_of(corr, 0.95), phi_max=ana["phi_max"])
         for frame in (corr, ext, kap):

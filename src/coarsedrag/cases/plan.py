@@ -55,10 +55,6 @@ class Plan:
     def total_steps(self) -> int:
         return self.snapshot_steps[-1]
 
-    @property
-    def subcycles(self) -> int:
-        return max(1, math.ceil(self.dt / self.collision_step))
-
     def describe(self) -> str:
         return "\n".join(self.reasons)
 
