@@ -37,16 +37,16 @@ class CaseChecks:
         return asdict(self)
 
 
-def solver_drag(snap: Snapshot, interpolation: str = "cell") -> np.ndarray:
-    """Per-particle drag (N, 3) as DPMFoam computes it: model-B Wen-Yu with the gas velocity
-    and voidage of the particle's cell (``cell``) or interpolated (``trilinear``)."""
+def solver_drag(snap: Snapshot, interpolation: str = "cell", model: str = "B") -> np.ndarray:
+    """Per-particle drag (N, 3) as the solver computes it: Wen-Yu with the gas velocity and
+    voidage of the particle's cell (``cell``) or interpolated (``trilinear``); model ``B``
+    (DPMFoam, beta_i / eps) or ``A`` (CFDEMcoupling, beta_i)."""
     scheme = "cell" if interpolation == "cell" else "trilinear"
     ug = filtering.interpolate(snap.u_g, snap.x, snap.spacing, scheme)
     phi = filtering.interpolate(snap.phi, snap.x, snap.spacing, "cell")
     rel = ug - snap.v
-    beta = physics.wen_yu_beta_openfoam(
-        phi, np.linalg.norm(rel, axis=1), snap.d_p, snap.rho_g, snap.mu_g
-    )
+    coefficient = physics.wen_yu_beta_openfoam if model == "B" else physics.wen_yu_beta_particle
+    beta = coefficient(phi, np.linalg.norm(rel, axis=1), snap.d_p, snap.rho_g, snap.mu_g)
     return beta[:, None] * rel
 
 

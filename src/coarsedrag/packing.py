@@ -185,23 +185,12 @@ def _prime_at_least(n: int) -> int:
 
 def read_liggghts_dump(path: str | Path) -> NDArray[np.float64]:
     """Positions (N, 3) of a ``dump custom`` / ``write_dump`` file, ordered by id."""
-    path = Path(path)
-    lines = path.read_text().splitlines()
+    from .readers import liggghts
+
     try:
-        n = int(lines[lines.index("ITEM: NUMBER OF ATOMS") + 1])
-        head = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
-    except (ValueError, StopIteration, IndexError):
-        raise PackingError(
-            f"{path}: not a LIGGGHTS dump (no NUMBER OF ATOMS / ATOMS header)"
-        ) from None
-    cols = lines[head].split()[2:]
-    data = np.loadtxt(lines[head + 1 : head + 1 + n], ndmin=2)
-    if data.shape[0] != n:
-        raise PackingError(
-            f"{path}: header says {n} atoms, found {data.shape[0]} rows (truncated?)"
-        )
-    order = np.argsort(data[:, cols.index("id")])
-    return np.ascontiguousarray(data[order][:, [cols.index(c) for c in ("x", "y", "z")]])
+        return liggghts.read_frame(path).vector("x", "y", "z")
+    except liggghts.DumpError as exc:
+        raise PackingError(str(exc)) from None
 
 
 def liggghts_packing(

@@ -16,7 +16,7 @@ from typing import Any
 import pandas as pd
 
 from . import binning, coarsening, config, packing, plotting, snapshot
-from .cases import dpmfoam, plan
+from .cases import cfdem, dpmfoam, plan
 from .readers import openfoam
 
 
@@ -28,22 +28,27 @@ def _atomic_dir(target: Path) -> Path:
 
 
 def generate_case(cfg: Mapping[str, Any], name: str, outdir: Path, log=sys.stderr) -> Path:
-    """Write the solver case of ``name`` (a case id of the scene) to ``outdir``."""
+    """Write the solver case of ``name`` (a case id of the scene) to ``outdir``.
+
+    dpmfoam/mppic: the particles are packed now (LIGGGHTS or numpy). cfdem: the case
+    carries its own ``DEM/in.liggghts_init``, run on the cluster as the first step of the
+    job (packing 31 million particles belongs there, not on the submitting machine)."""
     case = config.case_by_name(cfg, name)
     backend = cfg["backend"]
-    if backend not in ("dpmfoam", "mppic"):
-        raise config.ConfigError(
-            [
-                f"backend {backend!r}: case generation for it is not available yet "
-                "(use dpmfoam or mppic)"
-            ]
-        )
     p = plan.plan_case(case, cfg)
     log.write(p.describe() + "\n")
+    from . import cost
+
+    log.write(cost.estimate(case, cfg, p).describe() + "\n")
     tmp = _atomic_dir(Path(outdir))
-    x = initial_positions(case, cfg, tmp / "packing")
-    log.write(f"packed {len(x)} particles ({cfg['solver'].get('packing', 'liggghts')})\n")
-    dpmfoam.write_case(case, cfg, p, tmp, x, collisions=backend == "dpmfoam")
+    if backend == "cfdem":
+        cfdem.write_case(case, cfg, p, tmp)
+        every, dt_dem = cfdem.dem_steps(p)
+        log.write(f"DEM step {dt_dem:.4g} s, coupled every {every} DEM steps\n")
+    else:
+        x = initial_positions(case, cfg, tmp / "packing")
+        log.write(f"packed {len(x)} particles ({cfg['solver'].get('packing', 'liggghts')})\n")
+        dpmfoam.write_case(case, cfg, p, tmp, x, collisions=backend == "dpmfoam")
     if Path(outdir).exists():
         shutil.rmtree(outdir)
     os.replace(tmp, outdir)
@@ -79,14 +84,21 @@ def simulate(template: Path, rundir: Path, log: Path, done: Path, tasks: int, mp
 
 def convert(rundir: Path, index: int, out: Path, scene: str) -> Path:
     """Snapshot ``index`` (1-based) of a finished run to the contract's HDF5."""
+    from . import checks
+
     meta = openfoam.case_metadata(rundir)
     times = meta["snapshot_times"]
     assert isinstance(times, list)
-    snap = openfoam.read_snapshot(rundir, float(times[index - 1]))
-    # DPMFoam does not write the drag per particle: recompute it as the solver does
-    from . import checks
+    if meta.get("backend") == "cfdem":
+        from .readers import cfdem as cfdem_reader
 
-    snap.f_drag = checks.solver_drag(snap, str(meta.get("interpolation", "cell")))
+        snap = cfdem_reader.read_snapshot(rundir, float(times[index - 1]))
+        model = "A"
+    else:
+        snap = openfoam.read_snapshot(rundir, float(times[index - 1]))
+        model = "B"
+    # neither solver writes the drag alone per particle: recompute it as the solver does
+    snap.f_drag = checks.solver_drag(snap, str(meta.get("interpolation", "cell")), model)
     snap.extra_attrs.update({"scene": scene, "case": str(meta["case"]), "snapshot": index})
     return snapshot.write(out, snap)
 

@@ -1,0 +1,116 @@
+"""Cost model: core-hours, wall time and memory of a case before it is submitted.
+
+    core_seconds = c_dem * N * DEM_steps + c_cfd * cells * CFD_steps
+    memory       = m_particle * N + m_cell * cells  (+ a fixed base per rank)
+
+``c_dem`` is core-seconds per particle per DEM step, ``c_cfd`` core-seconds per cell per
+fluid step; both are measured by ``bench/cost_model.py`` (LIGGGHTS on a packed box, the
+PIMPLE fluid solver on the generated CFD mesh) and kept in the configuration's ``cost``
+section so a site can put its own figures there. DEM steps are the collision-resolving
+steps of the plan (``cases.cfdem.dem_steps``); for the OpenFOAM backends DPMFoam sub-cycles
+the collisions the same way and MPPICFoam takes one particle step per fluid step.
+
+A run longer than the queue's wall limit (``cost.max_runtime_h``, with the ``safety``
+factor) is split into restart chunks that each end on a snapshot time; the workflow runs
+them as successive jobs (see ``chunk_end_times``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from .cases.plan import Plan
+from .config import Case
+
+DEFAULTS = {
+    "dem_particle_step_s": 2.0e-6,
+    "cfd_cell_step_s": 2.0e-5,
+    "mem_particle_bytes": 2000.0,
+    "mem_cell_bytes": 5000.0,
+    "mem_base_mb_per_task": 300.0,
+    "max_runtime_h": 48.0,
+    "safety": 1.5,
+}
+
+
+@dataclass(frozen=True)
+class Estimate:
+    case: str
+    backend: str
+    tasks: int
+    n_particles: int
+    cells: int
+    cfd_steps: int
+    dem_steps: int
+    core_hours: float
+    wall_hours: float
+    mem_mb_per_task: float
+    chunks: int
+
+    @property
+    def runtime_min_per_chunk(self) -> int:
+        """The SLURM ``runtime`` [min] of one chunk, with the safety factor included."""
+        return max(10, math.ceil(60.0 * self.wall_hours / self.chunks))
+
+    def describe(self) -> str:
+        return (
+            f"cost estimate {self.case} ({self.backend}, {self.tasks} tasks): "
+            f"{self.n_particles} particles x {self.dem_steps} DEM steps, {self.cells} cells x "
+            f"{self.cfd_steps} fluid steps -> {self.core_hours:.4g} core-h, "
+            f"{self.wall_hours:.4g} h wall (with safety), {self.mem_mb_per_task:.0f} MB per task, "
+            f"{self.chunks} chunk(s) of {self.runtime_min_per_chunk} min"
+        )
+
+
+def parameters(cfg: Mapping[str, Any]) -> dict[str, float]:
+    return {**DEFAULTS, **{k: float(v) for k, v in dict(cfg.get("cost", {})).items()}}
+
+
+def estimate(case: Case, cfg: Mapping[str, Any], plan: Plan) -> Estimate:
+    par = parameters(cfg)
+    backend = str(cfg["backend"])
+    tasks = int(cfg["solver"]["tasks"])
+    if backend == "mppic":
+        per_step = 1
+    else:
+        per_step = max(1, math.ceil(plan.dt / plan.collision_step * (1.0 - 1e-12)))
+    cfd_steps = plan.total_steps
+    dem_steps = cfd_steps * per_step
+    cells = math.prod(case.shape)
+    n = case.n_particles
+    core_s = par["dem_particle_step_s"] * n * dem_steps + par["cfd_cell_step_s"] * cells * cfd_steps
+    wall_h = par["safety"] * core_s / 3600.0 / tasks
+    mem = (
+        par["mem_base_mb_per_task"]
+        + (par["mem_particle_bytes"] * n + par["mem_cell_bytes"] * cells)
+        / tasks
+        / 1e6
+        * par["safety"]
+    )
+    chunks = max(1, math.ceil(wall_h / par["max_runtime_h"]))
+    chunks = min(chunks, plan.warmup_intervals + plan.snapshots)
+    return Estimate(
+        case.name,
+        backend,
+        tasks,
+        n,
+        cells,
+        cfd_steps,
+        dem_steps,
+        core_s / 3600.0,
+        wall_h,
+        mem,
+        chunks,
+    )
+
+
+def chunk_end_times(plan: Plan, chunks: int) -> list[float]:
+    """End times of ``chunks`` restart chunks: the run's snapshot intervals (warm-up ones
+    included) shared out as evenly as whole intervals allow; the last ends at the end time."""
+    intervals = plan.warmup_intervals + plan.snapshots
+    chunks = max(1, min(int(chunks), intervals))
+    ends = [round(intervals * (k + 1) / chunks) for k in range(chunks)]
+    return [e * plan.steps_per_snapshot * plan.dt for e in ends]
