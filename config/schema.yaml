@@ -105,3 +105,28 @@ properties:
         default: 1.0
         description: "share of particles that seed a parcel (a speed/accuracy knob)"
       parcel_seed: {type: integer, minimum: 0, default: 0}
+  cost:
+    type: object
+    additionalProperties: false
+    description: "cost model (src/coarsedrag/cost.py); figures measured by bench/cost_model.py"
+    properties:
+      dem_particle_step_s: {type: number, exclusiveMinimum: 0, maximum: 1, default: 8.0e-6, description: "core-seconds per particle per DEM step of the coupled solver (8e-6: the paper's >150 h on 256 cores for 31.7 M particles; DPMFoam here: 4.5e-6; LIGGGHTS alone: 6e-8)"}
+      cfd_cell_step_s: {type: number, exclusiveMinimum: 0, maximum: 1, default: 3.8e-6, description: "core-seconds per fluid cell per fluid step"}
+      mem_particle_bytes: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, default: 2000}
+      mem_cell_bytes: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, default: 5000}
+      mem_base_mb_per_task: {type: number, minimum: 0, maximum: 1.0e+7, default: 300}
+      max_runtime_h: {type: number, exclusiveMinimum: 0, maximum: 1.0e+5, default: 48, description: "the queue's wall limit per job: longer runs go in restart chunks"}
+      safety: {type: number, minimum: 1, maximum: 100, default: 1.5}
+  cluster:
+    type: object
+    additionalProperties: false
+    properties:
+      modules:
+        type: array
+        items: {type: string, pattern: "^[A-Za-z0-9_./+-]+$"}
+        default: []
+        description: "environment modules for the solver jobs (snakemake --use-envmodules)"
+      container:
+        type: string
+        default: ""
+        description: "apptainer image (path or URI) for the solver jobs (--software-deployment-method apptainer); envs/cfdem.def builds one"

@@ -3,7 +3,7 @@ from pathlib import Path
 from snakemake.utils import validate as schema_validate
 
 from coarsedrag import config as cdconfig
-from coarsedrag import stages
+from coarsedrag import cost, stages
 
 try:
     config = cdconfig.validate(
@@ -18,11 +18,15 @@ RES = f"results/{SCENE}"
 LOGS = f"{RES}/logs"
 CASES = {case.name: case for case in cdconfig.cases(config)}
 SNAPSHOTS = [f"{k:03d}" for k in range(1, config["schedule"]["snapshots"] + 1)]
+ESTIMATES = {name: cost.estimate_case(case, config) for name, case in CASES.items()}
+MODULES = list(config["cluster"]["modules"])
+CONTAINER = config["cluster"]["container"] or None
 
 
 wildcard_constraints:
     case=r"d[0-9.]+_phi[0-9.]+",
     k=r"[0-9]{3}",
+    chunk=r"[0-9]+",
 
 
 def get_case_templates():
@@ -94,3 +98,34 @@ def get_rundir(wildcards):
 
 def solver_tasks(wildcards):
     return config["solver"]["tasks"]
+
+
+def get_chunks(wildcards):
+    n = ESTIMATES[wildcards.case].chunks
+    return [f"{RES}/simulate/{wildcards.case}.chunk{k}.json" for k in range(1, n + 1)]
+
+
+def get_chunk_inputs(wildcards):
+    k = int(wildcards.chunk)
+    inputs = [f"{RES}/cases/{wildcards.case}"]
+    if k > 1:
+        inputs.append(f"{RES}/simulate/{wildcards.case}.chunk{k - 1}.json")
+    return inputs
+
+
+def get_chunk_end(wildcards):
+    return ESTIMATES[wildcards.case].chunk_ends[int(wildcards.chunk) - 1]
+
+
+def solver_runtime(wildcards, attempt):
+    """Minutes for one chunk, from the cost model; doubled on each retry."""
+    return ESTIMATES[wildcards.case].runtime_min_per_chunk * 2 ** (attempt - 1)
+
+
+def solver_mem(wildcards, attempt):
+    return round(ESTIMATES[wildcards.case].mem_mb_per_task * (1 + 0.5 * (attempt - 1)))
+
+
+onstart:
+    for estimate in ESTIMATES.values():
+        logger.info(estimate.describe())

@@ -1,4 +1,5 @@
-"""Run (or resume) the solver on a case template; the run directory is kept outside the outputs."""
+"""Run (or resume) one restart chunk of the solver; the run directory is kept outside the
+outputs."""
 
 from pathlib import Path
 
@@ -11,4 +12,5 @@ stages.simulate(
     Path(snakemake.output[0]),
     tasks=int(snakemake.resources.tasks),
     mpi=str(snakemake.resources.mpi),
+    until=float(snakemake.params.until),
 )

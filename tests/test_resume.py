@@ -1,5 +1,6 @@
 """Kill the solver mid-run, run the workflow again: it resumes and loses nothing."""
 
+import json
 import os
 import signal
 import subprocess
@@ -59,10 +60,59 @@ def written_times(rundir: Path) -> list[float]:
     return sorted(out)
 
 
-def test_kill_and_resume_loses_and_duplicates_nothing(tmp_path):
-    env = dict(os.environ, WM_PROJECT_DIR="/usr/share/openfoam")
-    killed, whole = tmp_path / "killed", tmp_path / "whole"
-    for d in (killed, whole):
+ENV = dict(os.environ, WM_PROJECT_DIR="/usr/share/openfoam")
+
+
+@pytest.fixture(scope="module")
+def whole(tmp_path_factory):
+    """An uninterrupted run of the longer smoke case, in one chunk."""
+    d = tmp_path_factory.mktemp("whole")
+    (d / "longer.yaml").write_text(LONGER)
+    r = subprocess.run(command(d, "snapshots"), env=ENV, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr[-2000:]
+    return d
+
+
+def assert_same_run(a_dir: Path, b_dir: Path) -> None:
+    """Snapshots agree to the reproducibility of the solver itself: parallel DEM is not
+    bitwise reproducible (~1e-4 d_p after a few steps) and a DPMFoam restart is not exact
+    either (seen: the first fluid step after a restart differs by ~1 % rms in the gas, the
+    particles by 1e-10 d_p; the difference decays), so the gas is compared in rms and
+    through the domain-mean slip."""
+    for k in ("001", "008"):
+        a = snapshot.read(a_dir / f"results/smoke/snapshots/d75_phi0.100/{k}.h5")
+        b = snapshot.read(b_dir / f"results/smoke/snapshots/d75_phi0.100/{k}.h5")
+        assert a.n_particles == b.n_particles and a.time == pytest.approx(b.time)
+        np.testing.assert_allclose(a.x, b.x, atol=2e-3 * a.d_p)
+        rms = np.sqrt(((a.u_g - b.u_g) ** 2).mean() / (b.u_g**2).mean())
+        assert rms < 0.02, (k, rms)
+        slip_a, slip_b = a.mean_slip(), b.mean_slip()
+        assert np.linalg.norm(slip_a - slip_b) < 1e-3 * np.linalg.norm(slip_b), (k, slip_a)
+
+
+def test_restart_chunks_give_the_uninterrupted_run(tmp_path, whole):
+    """A queue wall limit far below the run's cost splits it into one chunk per interval."""
+    d = tmp_path / "chunked"
+    d.mkdir()
+    (d / "longer.yaml").write_text(LONGER + "cost:\n  max_runtime_h: 1.0e-9\n")
+    r = subprocess.run(command(d, "snapshots"), env=ENV, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr[-2000:]
+    sim = d / "results/smoke/simulate"
+    chunks = sorted(
+        sim.glob("d75_phi0.100.chunk*.json"), key=lambda p: int(p.stem.split("chunk")[1])
+    )
+    assert len(chunks) == 9  # 1 warm-up + 8 snapshot intervals
+    ends = [json.loads(c.read_text())["end_time"] for c in chunks]
+    assert ends == sorted(ends) and len(set(ends)) == 9
+    final = json.loads((sim / "d75_phi0.100.json").read_text())
+    assert final["complete"] and final["chunks"] == 9
+    assert_same_run(d, whole)
+
+
+def test_kill_and_resume_loses_and_duplicates_nothing(tmp_path, whole):
+    env = ENV
+    killed = tmp_path / "killed"
+    for d in (killed,):
         d.mkdir()
         (d / "longer.yaml").write_text(LONGER)
     rundir = killed / "results" / "smoke" / "runs" / "d75_phi0.100"
@@ -95,15 +145,6 @@ def test_kill_and_resume_loses_and_duplicates_nothing(tmp_path):
     assert np.allclose(reconstructed, after)
     assert after[: len(before) - 1] == before[: len(before) - 1]  # nothing lost
     assert len(after) == len(set(np.round(after, 12))) == 10  # 0 + 1 warm-up + 8, no duplicate
-    log = (killed / "results/smoke/logs/simulate/d75_phi0.100.log").read_text()
+    log = (killed / "results/smoke/logs/simulate/d75_phi0.100.chunk1.log").read_text()
     assert log.count("DPMFoam -parallel") == 2 or log.count("$ DPMFoam") == 2
-    # the resumed run agrees with an uninterrupted one to the reproducibility of the solver
-    # itself (parallel DEM is not bitwise reproducible: ~1e-4 d_p after a few steps)
-    whole_run = subprocess.run(command(whole, "snapshots"), env=env, capture_output=True, text=True)
-    assert whole_run.returncode == 0, whole_run.stderr[-2000:]
-    for k in ("001", "008"):
-        a = snapshot.read(killed / f"results/smoke/snapshots/d75_phi0.100/{k}.h5")
-        b = snapshot.read(whole / f"results/smoke/snapshots/d75_phi0.100/{k}.h5")
-        assert a.n_particles == b.n_particles and a.time == pytest.approx(b.time)
-        np.testing.assert_allclose(a.x, b.x, atol=2e-3 * a.d_p)
-        np.testing.assert_allclose(a.u_g, b.u_g, rtol=1e-3, atol=1e-4)
+    assert_same_run(killed, whole)

@@ -12,7 +12,21 @@ default-resources:
   runtime: 30
   mem_mb_per_cpu: 2000
   cpus_per_task: 1
+# run_solver's runtime and mem_mb_per_cpu come from the cost model (coarsedrag cost <scene>),
+# runtime doubling on each retry; its MPI launcher here is srun
 set-resources:
   run_solver:
     mpi: srun
     cpus_per_task: 1
+  convert_snapshot:
+    mem_mb_per_cpu: 16000
+    runtime: 60
+  filter_snapshot:
+    mem_mb_per_cpu: 8000
+    runtime: 60
+# the many short per-snapshot jobs go in groups of 20 (one SLURM job each)
+groups:
+  - convert_snapshot=post
+  - filter_snapshot=post
+group-components:
+  - post=20

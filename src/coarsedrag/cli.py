@@ -102,6 +102,17 @@ def _filter(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cost(args: argparse.Namespace) -> int:
+    from . import config, cost
+
+    cfg = config.load(args.scene)
+    if args.tasks is not None:
+        cfg["solver"]["tasks"] = args.tasks
+    cfg = config.validate(cfg, source=f"scene {args.scene}")
+    sys.stdout.write(cost.format_table(cost.table(cfg)))
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="coarsedrag", description=__doc__)
     sub = ap.add_subparsers(dest="command", required=True)
@@ -129,6 +140,10 @@ def main(argv: list[str] | None = None) -> int:
     f.add_argument("--seed-fraction", type=float, default=1.0)
     f.add_argument("--seed", type=int, default=0)
     f.set_defaults(func=_filter)
+    c = sub.add_parser("cost", help="the cost model's core-hours, memory and chunks per case")
+    c.add_argument("scene", help="scene name (config/scenes/<name>.yaml) or a config file")
+    c.add_argument("--tasks", type=int, default=None, help="MPI ranks per case (override)")
+    c.set_defaults(func=_cost)
     args = ap.parse_args(argv)
     try:
         return int(args.func(args))

@@ -20,20 +20,11 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from .cases.plan import Plan
 from .config import Case
-
-DEFAULTS = {
-    "dem_particle_step_s": 2.0e-6,
-    "cfd_cell_step_s": 2.0e-5,
-    "mem_particle_bytes": 2000.0,
-    "mem_cell_bytes": 5000.0,
-    "mem_base_mb_per_task": 300.0,
-    "max_runtime_h": 48.0,
-    "safety": 1.5,
-}
 
 
 @dataclass(frozen=True)
@@ -49,6 +40,7 @@ class Estimate:
     wall_hours: float
     mem_mb_per_task: float
     chunks: int
+    chunk_ends: tuple[float, ...]
 
     @property
     def runtime_min_per_chunk(self) -> int:
@@ -65,12 +57,9 @@ class Estimate:
         )
 
 
-def parameters(cfg: Mapping[str, Any]) -> dict[str, float]:
-    return {**DEFAULTS, **{k: float(v) for k, v in dict(cfg.get("cost", {})).items()}}
-
-
 def estimate(case: Case, cfg: Mapping[str, Any], plan: Plan) -> Estimate:
-    par = parameters(cfg)
+    """The cost of ``case`` under ``plan`` with the (validated) config's cost figures."""
+    par = {k: float(v) for k, v in cfg["cost"].items()}
     backend = str(cfg["backend"])
     tasks = int(cfg["solver"]["tasks"])
     if backend == "mppic":
@@ -104,7 +93,46 @@ def estimate(case: Case, cfg: Mapping[str, Any], plan: Plan) -> Estimate:
         wall_h,
         mem,
         chunks,
+        tuple(chunk_end_times(plan, chunks)),
     )
+
+
+def estimate_case(case: Case, cfg: Mapping[str, Any]) -> Estimate:
+    from .cases.plan import plan_case
+
+    return estimate(case, cfg, plan_case(case, cfg))
+
+
+COLUMNS = (
+    "case backend tasks n_particles cells cfd_steps dem_steps core_hours wall_hours "
+    "mem_mb_per_task chunks runtime_min_per_chunk"
+).split()
+
+
+def table(cfg: Mapping[str, Any]) -> list[dict[str, Any]]:
+    from .config import cases
+
+    return [
+        {c: getattr(e, c) for c in COLUMNS}
+        for e in (estimate_case(case, cfg) for case in cases(cfg))
+    ]
+
+
+def format_table(rows: list[dict[str, Any]]) -> str:
+    def cell(v: Any) -> str:
+        return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+    lines = ["\t".join(COLUMNS)] + ["\t".join(cell(r[c]) for c in COLUMNS) for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def write_table(cfg: Mapping[str, Any], out: Path) -> Path:
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f".{out.name}.part")
+    tmp.write_text(format_table(table(cfg)))
+    tmp.replace(out)
+    return out
 
 
 def chunk_end_times(plan: Plan, chunks: int) -> list[float]:

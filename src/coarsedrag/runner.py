@@ -44,6 +44,7 @@ def _run(cmd: Sequence[str], cwd: Path, log: TextIO) -> None:
 
 FOOTER = b"// ************************************************************************* //"
 FIELDS = ("U.air", "p", "alpha.air", "phi.air")
+CFDEM_FIELDS = ("U", "p", "voidfraction")
 
 
 def _file_complete(path: Path) -> bool:
@@ -56,9 +57,9 @@ def _file_complete(path: Path) -> bool:
         return False
 
 
-def time_complete(tdir: Path) -> bool:
+def time_complete(tdir: Path, fields: Sequence[str] = FIELDS) -> bool:
     """All fields and cloud files of a written time are there and whole."""
-    if not all(_file_complete(tdir / name) for name in FIELDS):
+    if not all(_file_complete(tdir / name) for name in fields):
         return False
     cloud = tdir / "lagrangian" / openfoam.CLOUD
     return all(_file_complete(f) for f in cloud.glob("*")) if cloud.is_dir() else True
@@ -73,11 +74,11 @@ def _set_aside(tdir: Path, rundir: Path, log: TextIO) -> None:
     log.write(f"moved incomplete time {tdir.relative_to(rundir)} to {aside}\n")
 
 
-def drop_incomplete_times(rundir: Path, log: TextIO) -> None:
+def drop_incomplete_times(rundir: Path, log: TextIO, fields: Sequence[str] = FIELDS) -> None:
     """Set aside (never delete) written times that a kill left incomplete: in the case, and
     in the processor directories every time not complete on *all* ranks."""
     for t, tdir in reversed(openfoam.time_directories(rundir)):
-        if t == 0.0 or time_complete(tdir):
+        if t == 0.0 or time_complete(tdir, fields):
             break
         _set_aside(tdir, rundir, log)
     procs = sorted(rundir.glob("processor*"))
@@ -85,7 +86,7 @@ def drop_incomplete_times(rundir: Path, log: TextIO) -> None:
         return
     per_rank = [{t: d for t, d in openfoam.time_directories(p)} for p in procs]
     common = set.intersection(*(set(r) for r in per_rank))
-    good = {t for t in common if t == 0.0 or all(time_complete(r[t]) for r in per_rank)}
+    good = {t for t in common if t == 0.0 or all(time_complete(r[t], fields) for r in per_rank)}
     latest = max(good) if good else 0.0
     for ranks in per_rank:
         for t, d in ranks.items():
@@ -93,7 +94,7 @@ def drop_incomplete_times(rundir: Path, log: TextIO) -> None:
                 _set_aside(d, rundir, log)
 
 
-def prepare(template: Path, rundir: Path, log: TextIO) -> dict[str, object]:
+def prepare(template: Path, rundir: Path, log: TextIO, mesh: bool = True) -> dict[str, object]:
     """Copy the template into ``rundir`` (first run) or check it matches (resume)."""
     meta = json.loads((template / "coarsedrag.json").read_text())
     if rundir.exists():
@@ -103,10 +104,14 @@ def prepare(template: Path, rundir: Path, log: TextIO) -> dict[str, object]:
                 f"{rundir} holds a run of a different case set-up than {template}; "
                 "refusing to overwrite it. Move it away (or delete it) to start afresh."
             )
-        drop_incomplete_times(rundir, log)
+        if mesh:
+            drop_incomplete_times(rundir, log)
+        else:  # cfdem: the OpenFOAM side lives in CFD/
+            drop_incomplete_times(rundir / "CFD", log, CFDEM_FIELDS)
     else:
         shutil.copytree(template, rundir)
-        _run(["blockMesh"], rundir, log)
+        if mesh:
+            _run(["blockMesh"], rundir, log)
     return dict(meta)
 
 
@@ -145,6 +150,33 @@ def _stream(cmd: Sequence[str], cwd: Path, log: TextIO, end_time: float, progres
         )
 
 
+def _set_end_time(control: Path, end_time: float) -> None:
+    """Point the run's controlDict at ``end_time`` (one restart chunk, or the whole run)."""
+    text = control.read_text()
+    new, n = re.subn(r"(?m)^endTime\s+[^;]+;", f"endTime         {end_time!r};", text)
+    if n != 1:
+        raise SolverError(f"{control}: no single endTime entry to set")
+    control.write_text(new)
+
+
+def _run_cfdem(
+    rundir: Path, log: TextIO, end_time: float, tasks: int, mpi: str, progress: TextIO
+) -> None:
+    """The case's own Allrun (mesh, LIGGGHTS packing, decompose, cfdemSolverPimple)."""
+    missing = [
+        exe for exe in ("cfdemSolverPimple", "liggghts", "blockMesh") if shutil.which(exe) is None
+    ]
+    if missing:
+        raise SolverError(
+            f"{rundir}: the cfdem backend needs {', '.join(missing)} on PATH. CFDEMcoupling "
+            "is a cluster install: run with --profile profiles/slurm and the site's modules "
+            "or container (profiles/slurm/README.md); nothing was changed in the run directory"
+        )
+    launcher = f"{mpi} -n {tasks}" if mpi.endswith("srun") else f"{mpi} -np {tasks}"
+    env_cmd = ["env", f"COARSEDRAG_MPI={launcher}", "bash", "Allrun"]
+    _stream(env_cmd, rundir, log, end_time, progress)
+
+
 def run_case(
     template: Path,
     rundir: Path,
@@ -152,18 +184,26 @@ def run_case(
     *,
     tasks: int = 1,
     mpi: str = "mpirun",
+    until: float | None = None,
     progress: TextIO = sys.stderr,
 ) -> dict[str, object]:
-    """Run (or resume) the case to its end time; returns a summary of the written times."""
+    """Run (or resume) the case to its end time, or to ``until`` (the end of one restart
+    chunk, a written snapshot time); returns a summary of the written times."""
     template, rundir = Path(template), Path(rundir)
     log_path.parent.mkdir(parents=True, exist_ok=True)
     with open(log_path, "a") as log:
-        meta = prepare(template, rundir, log)
+        cfdem = json.loads((template / "coarsedrag.json").read_text()).get("backend") == "cfdem"
+        meta = prepare(template, rundir, log, mesh=not cfdem)
+        foam = rundir / "CFD" if cfdem else rundir
         app = str(meta["application"])
-        end_time = float(meta["snapshot_times"][-1])  # type: ignore[index]
-        times = openfoam.time_directories(rundir)
+        full_end = float(meta["snapshot_times"][-1])  # type: ignore[index]
+        end_time = full_end if until is None else min(float(until), full_end)
+        _set_end_time(foam / "system" / "controlDict", end_time)
+        times = openfoam.time_directories(foam)
         if not times or times[-1][0] < end_time * (1 - 1e-9):
-            if tasks > 1:
+            if cfdem:
+                _run_cfdem(rundir, log, end_time, tasks, mpi, progress)
+            elif tasks > 1:
                 if not (rundir / "processor0").is_dir():  # else resume the decomposed run
                     _run(["decomposePar"], rundir, log)
                 launcher = [mpi, "-np", str(tasks)]
@@ -173,12 +213,19 @@ def run_case(
                 _run(["reconstructPar", "-newTimes"], rundir, log)
             else:
                 _stream([app], rundir, log, end_time, progress)
-        written = [t for t, _ in openfoam.time_directories(rundir)]
+        written = [t for t, _ in openfoam.time_directories(foam)]
+    dt = float(meta["dt"])  # type: ignore[arg-type]
     missing = [
         t
         for t in meta["snapshot_times"]  # type: ignore[union-attr]
-        if not any(abs(t - w) <= 0.5 * float(meta["dt"]) for w in written)  # type: ignore[arg-type]
+        if t <= end_time + 0.5 * dt and not any(abs(t - w) <= 0.5 * dt for w in written)
     ]
     if missing:
         raise SolverError(f"{rundir}: the solver finished but did not write times {missing}")
-    return {"case": meta["case"], "rundir": str(rundir), "written": written, "end_time": end_time}
+    return {
+        "case": meta["case"],
+        "rundir": str(rundir),
+        "written": written,
+        "end_time": end_time,
+        "complete": end_time >= full_end * (1 - 1e-12),
+    }

@@ -75,11 +75,29 @@ def initial_positions(case: config.Case, cfg: Mapping[str, Any], workdir: Path):
     )
 
 
-def simulate(template: Path, rundir: Path, log: Path, done: Path, tasks: int, mpi: str) -> None:
+def simulate(
+    template: Path,
+    rundir: Path,
+    log: Path,
+    done: Path,
+    tasks: int,
+    mpi: str,
+    until: float | None = None,
+) -> None:
+    """Run (or resume) the case, to its end or to the end of one restart chunk."""
     from .runner import run_case
 
-    summary = run_case(template, rundir, log, tasks=tasks, mpi=mpi)
+    summary = run_case(template, rundir, log, tasks=tasks, mpi=mpi, until=until)
     _write_json(done, summary)
+
+
+def finish_run(chunks: Sequence[Path], out: Path) -> None:
+    """The run's summary from its chunks' summaries (the last one must be complete)."""
+    parts = [json.loads(Path(c).read_text()) for c in chunks]
+    last = parts[-1]
+    if not last.get("complete", True):
+        raise RuntimeError(f"{chunks[-1]}: the last chunk did not reach the end time")
+    _write_json(out, {**last, "chunks": len(parts)})
 
 
 def convert(rundir: Path, index: int, out: Path, scene: str) -> Path:
