@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import subprocess
 import sys
 import time
@@ -11,7 +12,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from coarsedrag import config, snapshot
+from coarsedrag import config, cost, snapshot
 
 from .conftest import needs_openfoam
 
@@ -39,16 +40,40 @@ def test_dry_run_of_every_scene(tmp_path, scene):
 
 
 def test_paper_dry_run_lists_the_whole_study_fast(tmp_path):
+    """The SLURM profile's dry run of the paper scene: every job, with its resources."""
     start = time.monotonic()
-    r = snakemake(tmp_path, "--configfile", str(ROOT / "config/scenes/paper.yaml"), "-n")
+    r = snakemake(
+        tmp_path,
+        "--profile",
+        str(ROOT / "profiles/slurm"),
+        "--configfile",
+        str(ROOT / "config/scenes/paper.yaml"),
+        "-n",
+    )
     elapsed = time.monotonic() - start
     assert r.returncode == 0, r.stderr[-2000:]
-    counts = job_counts(r.stdout + r.stderr)
-    assert counts["generate_case"] == 9 and counts["run_solver"] == 9
+    out = r.stdout + r.stderr
+    counts = job_counts(out)
+    cfg = config.validate(config.load("paper"))
+    estimates = {c.name: cost.estimate_case(c, cfg) for c in config.cases(cfg)}
+    assert counts["generate_case"] == 9 and counts["finish_run"] == 9
+    assert counts["run_solver"] == sum(e.chunks for e in estimates.values()) > 9
     assert counts["convert_snapshot"] == 9 * 20 and counts["filter_snapshot"] == 9 * 20
     assert counts["analyse"] == 1 and counts["draw_picture"] == 9 and counts["check_case"] == 9
     assert counts["aggregate_case"] == 9
-    assert elapsed < 10.0
+    # the solver jobs carry the cost model's runtime and memory, 256 srun tasks, 1 cpu each
+    jobs = [j for j in out.split("rule run_solver:")[1:]]
+    for job in jobs:
+        case = re.search(r"wildcards: case=([^,]+), chunk=(\d+)", job)
+        res = re.search(r"resources: (.*)", job)
+        assert case and res, job[:400]
+        e = estimates[case.group(1)]
+        assert f"runtime={e.runtime_min_per_chunk}," in res.group(1)
+        assert f"mem_mb_per_cpu={round(e.mem_mb_per_task)}," in res.group(1)
+        assert "mpi=srun" in res.group(1) and "tasks=256" in res.group(1)
+        assert "cpus_per_task=1" in res.group(1)
+    assert "Group job post" in out  # per-snapshot jobs grouped
+    assert elapsed < 20.0
 
 
 def job_counts(text: str) -> dict[str, int]:
