@@ -1,5 +1,6 @@
 # coarsedrag: fine CFD-DEM of periodic fluidized suspensions -> filtered drag corrections.
-# Stages (each also a target): cases, simulate, snapshots, corrections, figures, report.
+# Stages (each also a target): cases, simulate, snapshots, corrections, figures, report;
+# and `tradeoff` (speed against accuracy, one knob at a time against the scene).
 import os
 
 from snakemake.utils import min_version
@@ -16,6 +17,7 @@ include: "rules/simulate.smk"
 include: "rules/snapshots.smk"
 include: "rules/corrections.smk"
 include: "rules/figures.smk"
+include: "rules/tradeoff.smk"
 
 
 rule all:

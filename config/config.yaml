@@ -2,6 +2,7 @@
 # the files in scenes/ override them (snakemake --configfile config/scenes/<name>.yaml).
 # Physical parameters are those of Table 1 of Ozel et al. (2016).
 scene: demo
+purpose: demo             # closure | demo | smoke | validation: what the warnings check for
 
 material:
   rho_p: 1500.0        # particle density [kg/m3]
@@ -51,3 +52,14 @@ analysis:
   resolved_interpolation: solver  # gas at particles for the resolved drag: solver | cell | trilinear
   parcel_seed_fraction: 1.0 # share of particles seeding a parcel (speed/accuracy knob)
   parcel_seed: 0
+
+tradeoff:               # `snakemake tradeoff`: one knob at a time against the running scene
+  knobs:                # each becomes a variant derived from the scene (valid for any scene)
+    backend: true           # DEM <-> MP-PIC (parcels + particle stress, no collisions)
+    young_factor: 0.1       # softer contacts: a longer collision step
+    box_factor: 0.75        # a smaller periodic box (whole cells; filters wider than it dropped)
+    cell_factor: 1.333      # a coarser grid (the nearest cell that divides the box)
+    snapshots_factor: 0.5   # fewer snapshots: a shorter run
+    parcel_seed_fraction: 0.25  # parcels seeded from a quarter of the particles
+    mapping: true           # kernel <-> trilinear particle-to-grid mapping
+  variants: {}          # extra ones: name -> overrides, e.g. {long_warmup: {schedule: {warmup_tau: 1}}}

@@ -8,6 +8,10 @@ properties:
     type: string
     pattern: "^[A-Za-z0-9_-]+$"
     description: name of the scene; results go to results/<scene>/
+  purpose:
+    enum: [closure, demo, smoke, validation]
+    default: demo
+    description: "what the scene is for: closure (numbers meant to be quoted) or showing/checking the machinery; warnings follow from it (src/coarsedrag/scene.py)"
   material:
     type: object
     additionalProperties: false
@@ -130,3 +134,26 @@ properties:
         type: string
         default: ""
         description: "apptainer image (path or URI) for the solver jobs (--software-deployment-method apptainer); envs/cfdem.def builds one"
+  tradeoff:
+    type: object
+    additionalProperties: false
+    description: "the tradeoff target: variants of the scene, one knob each (src/coarsedrag/tradeoff.py)"
+    properties:
+      knobs:
+        type: object
+        additionalProperties: false
+        description: "knobs derived from whatever scene runs (each scene gets valid variants)"
+        properties:
+          backend: {type: boolean, default: true, description: "DEM <-> MP-PIC"}
+          young_factor: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 0.1}
+          box_factor: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.75}
+          cell_factor: {type: number, exclusiveMinimum: 1, maximum: 10, default: 1.333}
+          snapshots_factor: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5}
+          parcel_seed_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.25}
+          mapping: {type: boolean, default: true, description: "kernel <-> trilinear"}
+      variants:
+        type: object
+        description: "extra variants: name -> config overrides merged onto the scene"
+        propertyNames: {pattern: "^[a-z0-9_]+$"}
+        additionalProperties: {type: object}
+        default: {}

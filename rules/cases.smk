@@ -3,6 +3,8 @@ rule generate_case:
         directory(f"{RES}/cases/{{case}}"),
     log:
         f"{LOGS}/cases/{{case}}.log",
+    benchmark:
+        f"{RES}/benchmarks/cases/{{case}}.tsv"
     conda:
         "../envs/solver.yaml"
     script:

@@ -3,7 +3,7 @@ from pathlib import Path
 from snakemake.utils import validate as schema_validate
 
 from coarsedrag import config as cdconfig
-from coarsedrag import cost, stages
+from coarsedrag import cost, stages, tradeoff
 
 try:
     config = cdconfig.validate(
@@ -19,6 +19,11 @@ LOGS = f"{RES}/logs"
 CASES = {case.name: case for case in cdconfig.cases(config)}
 SNAPSHOTS = [f"{k:03d}" for k in range(1, config["schedule"]["snapshots"] + 1)]
 ESTIMATES = {name: cost.estimate_case(case, config) for name, case in CASES.items()}
+try:
+    TRADEOFF = tradeoff.variants(config)
+except (cdconfig.ConfigError, tradeoff.TradeoffError) as error:
+    raise WorkflowError(str(error)) from None
+TRADE = f"{RES}/tradeoff"
 MODULES = list(config["cluster"]["modules"])
 CONTAINER = config["cluster"]["container"] or None
 
@@ -27,6 +32,7 @@ wildcard_constraints:
     case=r"d[0-9.]+_phi[0-9.]+",
     k=r"[0-9]{3}",
     chunk=r"[0-9]+",
+    variant=r"[a-z0-9_]+",
 
 
 def get_case_templates():
@@ -127,5 +133,60 @@ def solver_mem(wildcards, attempt):
 
 
 onstart:
+    from coarsedrag import scene
+
     for estimate in ESTIMATES.values():
         logger.info(estimate.describe())
+    for warning in scene.warnings(config):
+        logger.warning(f"scene {SCENE} ({config['purpose']}): {warning}")
+
+
+def get_variant(wildcards):
+    return wildcards.variant
+
+
+def get_variant_kind(wildcards):
+    return TRADEOFF[wildcards.variant]
+
+
+def get_variant_dir(wildcards):
+    return f"{TRADE}/{wildcards.variant}"
+
+
+def _subset_size(variant):
+    return tradeoff.variant_config(config, variant)["schedule"]["snapshots"]
+
+
+def get_tradeoff_filter_input(wildcards):
+    kind = TRADEOFF[wildcards.variant]
+    if kind == "run":
+        return [f"{TRADE}/{wildcards.variant}/snapshots.json"]
+    if kind == "filter":
+        return get_snapshots()
+    keep = SNAPSHOTS[: _subset_size(wildcards.variant)]
+    return expand(f"{RES}/corrections/{{case}}/{{k}}.parquet", case=CASES, k=keep)
+
+
+def get_tradeoff_compare_input(wildcards):
+    bench = f"{RES}/benchmarks"
+    out = {
+        "reference": ANALYSIS,
+        "ref_generate": expand(f"{bench}/cases/{{case}}.tsv", case=CASES),
+        "ref_run": [
+            f"{bench}/simulate/{case}.chunk{k}.tsv"
+            for case in CASES
+            for k in range(1, ESTIMATES[case].chunks + 1)
+        ],
+        "ref_convert": expand(
+            f"{bench}/snapshots/{{case}}/{{k}}.tsv", case=CASES, k=SNAPSHOTS
+        ),
+        "ref_filter": expand(
+            f"{bench}/corrections/{{case}}/{{k}}.tsv", case=CASES, k=SNAPSHOTS
+        ),
+    }
+    for name in TRADEOFF:
+        out[f"analysis_{name}"] = f"{TRADE}/{name}/analysis/kappa.csv"
+        out[f"filter_{name}"] = f"{TRADE}/{name}/benchmarks/filter.tsv"
+        if TRADEOFF[name] == "run":
+            out[f"run_{name}"] = f"{TRADE}/{name}/benchmarks/run.tsv"
+    return out

@@ -5,6 +5,8 @@ rule convert_snapshot:
         f"{RES}/snapshots/{{case}}/{{k}}.h5",
     log:
         f"{LOGS}/snapshots/{{case}}/{{k}}.log",
+    benchmark:
+        f"{RES}/benchmarks/snapshots/{{case}}/{{k}}.tsv"
     conda:
         "../envs/analysis.yaml"
     params:

@@ -2,6 +2,7 @@
 # 240 x 240 x 960 d_p periodic boxes on a 3 d_p grid, 10 tau warm-up, then a snapshot
 # every tau for 20 tau. Cluster scale: run it with --profile profiles/slurm.
 scene: paper
+purpose: closure
 cases:
   - {d_p: 75.0e-6, phi: 0.02}
   - {d_p: 75.0e-6, phi: 0.1}

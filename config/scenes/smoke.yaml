@@ -1,5 +1,6 @@
 # What CI runs for real: one tiny DPMFoam case for a few steps, through every stage.
 scene: smoke
+purpose: smoke
 cases:
   - {d_p: 75.0e-6, phi: 0.1}
 domain:

@@ -1,6 +1,7 @@
 # A study a workstation finishes over a weekend: the three particle sizes at <phi> = 0.1,
 # in a box a tenth of the paper's length.
 scene: workstation
+purpose: closure
 cases:
   - {d_p: 75.0e-6, phi: 0.1}
   - {d_p: 150.0e-6, phi: 0.1}

@@ -69,8 +69,18 @@ def write_html(
         f"<code>{html.escape(str(summary))}</code>. Corrections are ratios of bin sums; "
         "intervals are 95 % (snapshot bootstrap, inflated for the correlation of snapshots in "
         "time).</p>",
-        "<h2>kappa of 1 - kappa h(phi)</h2>",
     ]
+    from . import scene
+
+    warned = scene.warnings(cfg)
+    parts.append(f"<h2>Scene: purpose <code>{html.escape(str(cfg['purpose']))}</code></h2><ul>")
+    parts += [f"<li>{html.escape(line)}</li>" for line in scene.physics_summary(cfg)]
+    parts.append("</ul>")
+    if warned:
+        parts.append("<p><b>Warnings</b> (settings outside what the purpose needs):</p><ul>")
+        parts += [f"<li>{html.escape(w)}</li>" for w in warned]
+        parts.append("</ul>")
+    parts.append("<h2>kappa of 1 - kappa h(phi)</h2>")
     kap = tables.get("kappa")
     if kap is not None and len(kap):
         parts.append(kap.to_html(index=False, float_format=lambda v: f"{v:.4g}"))

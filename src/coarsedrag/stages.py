@@ -37,7 +37,10 @@ def generate_case(cfg: Mapping[str, Any], name: str, outdir: Path, log=sys.stder
     backend = cfg["backend"]
     p = plan.plan_case(case, cfg)
     log.write(p.describe() + "\n")
-    from . import cost
+    from . import cost, scene
+
+    for warning in scene.warnings(cfg):
+        log.write(f"warning: {warning}\n")
 
     log.write(cost.estimate(case, cfg, p).describe() + "\n")
     tmp = _atomic_dir(Path(outdir))
@@ -212,8 +215,13 @@ def analyse(
     kap_df = pd.concat(kap_all, ignore_index=True) if kap_all else pd.DataFrame()
     for frame, name in ((corr_df, "corrections"), (ext_df, "extrapolation"), (kap_df, "kappa")):
         _write_csv(frame, outdir / f"{name}.csv")
+    from . import scene
+
     summary = {
         "scene": cfg["scene"],
+        "purpose": cfg.get("purpose", "demo"),
+        "physics": scene.physics_summary(cfg),
+        "warnings": scene.warnings(cfg),
         "estimator": "ratio of bin sums: sum(filtered coefficient) / sum(Wen-Yu, filtered values)",
         "interval": "95 %: snapshot bootstrap, sd inflated by sqrt(2 tau_int), Student t",
         "phi_max": ana["phi_max"],

@@ -1,0 +1,16 @@
+"""Generate, run and convert the cases of one `run` tradeoff variant."""
+
+from pathlib import Path
+
+from coarsedrag import tradeoff
+
+vcfg = tradeoff.variant_config(snakemake.config, snakemake.params.variant)
+with open(snakemake.log[0], "a") as log:
+    paths = tradeoff.run_variant(
+        vcfg,
+        Path(snakemake.params.workdir),
+        log,
+        tasks=int(snakemake.resources.tasks),
+        mpi=str(snakemake.resources.mpi),
+    )
+tradeoff.write_json(Path(snakemake.output[0]), paths)

@@ -1,0 +1,122 @@
+"""What a scene models, and warnings where a setting is outside what its purpose needs.
+
+"Model only what a scene requires": every scene states its ``purpose`` (``closure``: numbers
+meant to be quoted as a filtered drag closure; ``demo``, ``smoke``, ``validation``: showing or
+checking the machinery). :func:`physics` says in words what the configuration turns on;
+:func:`warnings` lists settings that do not serve the purpose (the workflow prints them at
+start-up and the report carries them). Warnings never stop a run; the errors that would make
+a run wrong or impossible are in :mod:`coarsedrag.config`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+from . import config, physics
+
+#: the paper's fine grid is 3 d_p; beyond ~4 d_p the clusters are no longer resolved
+MAX_RESOLVED_CELL_DP = 4.0
+#: clusters are elongated along gravity with a length of order v_t^2/g (v_t: the Wen & Yu
+#: terminal velocity of one particle); a heuristic, which the paper's boxes meet for all sizes
+MIN_VERTICAL_FROUDE_LENGTHS = 1.0
+MIN_LATERAL_FROUDE_LENGTHS = 0.25
+MIN_WARMUP_TAU = 5.0
+MIN_SNAPSHOTS = 10
+
+
+def physics_summary(cfg: Mapping[str, Any]) -> list[str]:
+    """The physics the scene turns on, in words."""
+    m, solver, ana = cfg["material"], cfg["solver"], cfg["analysis"]
+    backend = cfg["backend"]
+    lines = [
+        "gas: incompressible, laminar, fully periodic box, mean pressure gradient = mixture weight"
+    ]
+    lines.append(
+        "drag: Wen & Yu (Schiller-Naumann C_d, voidage exponent -1.65), gravity, "
+        "pressure-gradient force"
+    )
+    if backend == "mppic":
+        lines.append(
+            "particles: MP-PIC parcels, no collisions: HarrisCrighton particle-stress "
+            "model (no restitution, no friction, no rotation)"
+        )
+    else:
+        solver_name = "CFDEMcoupling/LIGGGHTS" if backend == "cfdem" else "DPMFoam"
+        lines.append(
+            f"particles: soft-sphere DEM ({solver_name}): Hertz contacts, Y = {m['young']:.3g} "
+            f"Pa, nu = {m['poisson']}, restitution {m['restitution']} (Tsuji alpha "
+            f"{physics.tsuji_alpha(m['restitution']):.3f}), Coulomb friction {m['friction']}, "
+            "particle rotation"
+        )
+    lines.append(f"gas at the particles: {solver['interpolation']} interpolation")
+    lines.append(
+        f"analysis: filters of {ana['filter_cells']} cells, parcels of n_p = "
+        f"{ana['parcel_sizes']} particles, {ana['mapping']} mapping"
+    )
+    return lines
+
+
+def warnings(cfg: Mapping[str, Any]) -> list[str]:
+    """Settings outside what the scene's purpose needs (empty when everything fits)."""
+    purpose = cfg["purpose"]
+    dom, sched, ana = cfg["domain"], cfg["schedule"], cfg["analysis"]
+    out: list[str] = []
+    if dom["cell_dp"] > MAX_RESOLVED_CELL_DP:
+        out.append(
+            f"domain.cell_dp = {dom['cell_dp']}: a fluid cell wider than "
+            f"{MAX_RESOLVED_CELL_DP:g} d_p does not resolve the clusters the filtered drag is "
+            "about (the paper: 3 d_p); the 'resolved' drag is then already a filtered one"
+        )
+    widths = [w * dom["cell_dp"] for w in ana["filter_cells"]]
+    if widths and max(widths) <= dom["cell_dp"]:
+        out.append(
+            "analysis.filter_cells: no filter wider than one cell: nothing is coarsened, every "
+            "correction is 1 by construction"
+        )
+    if purpose != "closure":
+        return out
+    for case in config.cases(cfg):
+        v_t = physics.wen_yu_terminal_velocity(case.d_p, 0.0, case.material)
+        lv = v_t**2 / case.material.gravity  # the Froude length
+        need = [MIN_LATERAL_FROUDE_LENGTHS] * 2 + [MIN_VERTICAL_FROUDE_LENGTHS]
+        short = [
+            f"{'xyz'[i]} = {e / case.d_p:.0f} d_p < {need[i] * lv / case.d_p:.0f}"
+            for i, e in enumerate(case.lengths)
+            if e < need[i] * lv
+        ]
+        if short:
+            out.append(
+                f"{case.name}: box edge(s) {', '.join(short)} d_p (v_t^2/g = "
+                f"{lv / case.d_p:.0f} d_p with the Wen & Yu v_t = {v_t:.3g} m/s; wanted: "
+                f"{MIN_VERTICAL_FROUDE_LENGTHS:g} along gravity, {MIN_LATERAL_FROUDE_LENGTHS:g} "
+                "across): the box limits the clusters, so a closure from it is box-limited"
+            )
+        largest = max(widths) * case.d_p
+        if largest > min(case.lengths) / 2:
+            out.append(
+                f"{case.name}: the widest filter ({max(widths):g} d_p) is more than half the "
+                "shortest box edge: its filtered fields are dominated by the periodic images"
+            )
+    if cfg["backend"] == "mppic":
+        out.append(
+            "backend mppic for a closure: MP-PIC replaces collisions by a particle-stress "
+            "model, so the resolved data already carry a model; use it to explore, DEM to quote"
+        )
+    if sched["warmup_tau"] < MIN_WARMUP_TAU:
+        out.append(
+            f"schedule.warmup_tau = {sched['warmup_tau']}: shorter than {MIN_WARMUP_TAU:g} "
+            "tau_p; the clusters may not have reached a statistical steady state (the paper: 10)"
+        )
+    if sched["snapshots"] < MIN_SNAPSHOTS:
+        out.append(
+            f"schedule.snapshots = {sched['snapshots']}: fewer than {MIN_SNAPSHOTS}: the "
+            "intervals rest on few, correlated samples (the paper: 20)"
+        )
+    if not math.isclose(ana["parcel_seed_fraction"], 1.0):
+        out.append(
+            f"analysis.parcel_seed_fraction = {ana['parcel_seed_fraction']}: parcels from a "
+            "subset of the particles (a speed knob; its cost in accuracy: `snakemake tradeoff`)"
+        )
+    return out

@@ -1,0 +1,166 @@
+"""The tradeoff target: variants derived from any scene, errors against the reference, and a
+real demo-size study through Snakemake (short schedule)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from coarsedrag import config, tradeoff
+
+from .conftest import needs_openfoam
+
+ROOT = config.ROOT
+SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
+
+
+@pytest.mark.parametrize("scene", ["demo", "smoke", "workstation", "paper"])
+def test_derived_variants_are_valid_for_every_scene(scene):
+    cfg = config.validate(config.load(scene))
+    kinds = tradeoff.variants(cfg)  # validates each
+    assert {"soft", "small_box", "coarse_grid", "seeds", "trilinear"} <= set(kinds)
+    assert kinds["seeds"] == kinds["trilinear"] == "filter" and kinds["soft"] == "run"
+    small = tradeoff.variant_config(cfg, "small_box")
+    assert all(
+        a < b for a, b in zip(small["domain"]["size_dp"], cfg["domain"]["size_dp"], strict=True)
+    )
+    coarse = tradeoff.variant_config(cfg, "coarse_grid")
+    assert coarse["domain"]["cell_dp"] > cfg["domain"]["cell_dp"]
+    for e in coarse["domain"]["size_dp"]:  # the coarser cell divides the box
+        assert abs(e / coarse["domain"]["cell_dp"] - round(e / coarse["domain"]["cell_dp"])) < 1e-9
+
+
+def test_kinds_and_bad_variants():
+    assert tradeoff.kind_of({"analysis": {"mapping": "trilinear"}}) == "filter"
+    assert tradeoff.kind_of({"schedule": {"snapshots": 2}}) == "subset"
+    assert tradeoff.kind_of({"schedule": {"snapshots": 2, "warmup_tau": 1}}) == "run"
+    with pytest.raises(tradeoff.TradeoffError, match="at least one"):
+        tradeoff.kind_of({})
+    cfg = config.validate(config.load("demo"))
+    cfg["tradeoff"]["variants"] = {"wide": {"analysis": {"filter_cells": [99]}}}
+    with pytest.raises(config.ConfigError, match="(?s)variant 'wide'.*wider than the domain"):
+        tradeoff.variants(cfg)
+    cfg["tradeoff"]["variants"] = {"more": {"schedule": {"snapshots": 9}}}
+    with pytest.raises(tradeoff.TradeoffError, match="more than the reference"):
+        tradeoff.variants(cfg)
+
+
+def _analysis(d: Path, kappa: float, shift: float) -> Path:
+    d.mkdir(parents=True)
+    pd.DataFrame(
+        {
+            "method": ["eulerian", "parcel"],
+            "direction": ["z", "z"],
+            "n_p": [1, 8],
+            "kappa": [kappa, 2 * kappa],
+            "kappa_lo": [kappa - 0.1, 2 * kappa - 0.2],
+            "kappa_hi": [kappa + 0.1, 2 * kappa + 0.2],
+        }
+    ).to_csv(d / "kappa.csv", index=False)
+    phi = np.arange(0.0, 0.2, 0.02)
+    pd.DataFrame(
+        {
+            "method": "eulerian",
+            "direction": "z",
+            "n_p": 1,
+            "phi_lo": phi,
+            "phi_hi": phi + 0.02,
+            "intercept": 0.5 + shift,
+            "intercept_lo": 0.45 + shift,
+            "intercept_hi": 0.55 + shift,
+            "reliable": True,
+        }
+    ).to_csv(d / "extrapolation.csv", index=False)
+    return d
+
+
+def test_compare_measures_errors_in_reference_halfwidths(tmp_path):
+    ref = _analysis(tmp_path / "ref", 0.5, 0.0)
+    near = _analysis(tmp_path / "near", 0.55, 0.02)
+    far = _analysis(tmp_path / "far", 0.8, 0.2)
+    table = tradeoff.compare(
+        ref,
+        {"near": near, "far": far},
+        {"reference": (100.0, 10.0), "near": (50.0, 5.0), "far": (10.0, 1.0)},
+        {"near": "run", "far": "run"},
+        {"near": "a", "far": "b"},
+    )
+    r = table.set_index("setting")
+    assert r.loc["reference", "kappa_abs_error"] == 0 and r.loc["reference", "cost_ratio"] == 1
+    assert r.loc["near", "kappa_abs_error"] == pytest.approx(0.1)  # the parcel kappa: 2 x 0.05
+    assert r.loc["near", "kappa_error_in_ref_halfwidths"] == pytest.approx(0.5)
+    assert r.loc["far", "kappa_error_in_ref_halfwidths"] == pytest.approx(3.0)
+    assert r.loc["far", "curve_error_in_ref_halfwidths"] == pytest.approx(4.0)
+    assert r.loc["near", "curve_rms_error"] == pytest.approx(0.02)
+    assert r.loc["near", "curve_error_in_ref_halfwidths"] == pytest.approx(0.4)
+    assert r.loc["far", "cost_ratio"] == pytest.approx(0.1)
+    text = tradeoff.verdicts(table)
+    assert "near (a): saves 50 % CPU; within the reference's own 95 % uncertainty" in text
+    assert "far (b): saves 90 % CPU; 4.0x the reference's 95 % half-width away" in text
+
+
+CI_SCENE = """scene: tradeoffci
+schedule:
+  warmup_tau: 0.02
+  snapshot_every_tau: 0.02
+  snapshots: 3
+"""
+
+
+@needs_openfoam
+@pytest.mark.solver
+@pytest.mark.workflow
+def test_tradeoff_target_on_the_demo_box(tmp_path):
+    """The demo box (24 x 24 x 48 d_p, 2 ranks) on a short schedule, every knob, for real."""
+    (tmp_path / "ci.yaml").write_text(CI_SCENE)
+    r = subprocess.run(
+        [
+            SNAKEMAKE,
+            "-s",
+            str(ROOT / "Snakefile"),
+            "-d",
+            str(tmp_path),
+            "--configfile",
+            str(tmp_path / "ci.yaml"),
+            "-c2",
+            "tradeoff",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=1200,
+    )
+    assert r.returncode == 0, r.stderr[-3000:]
+    out = tmp_path / "results/tradeoffci/tradeoff"
+    table = pd.read_csv(out / "tradeoff.csv").set_index("setting")
+    assert list(table.index) == [
+        "reference",
+        "mppic",
+        "soft",
+        "small_box",
+        "coarse_grid",
+        "few_snapshots",
+        "seeds",
+        "trilinear",
+    ]
+    assert (table["solver_cpu_s"] > 0).all() and (table["post_cpu_s"] > 0).all()
+    ref = table.loc["reference"]
+    assert ref["kappa_abs_error"] == 0 and ref["cost_ratio"] == 1
+    assert table.loc["mppic", "solver_cpu_s"] < 0.5 * ref["solver_cpu_s"]  # no collisions
+    assert table.loc["small_box", "solver_cpu_s"] < ref["solver_cpu_s"]
+    assert table.loc["few_snapshots", "cost_ratio"] < 1
+    assert table.loc["seeds", "post_cpu_s"] < ref["post_cpu_s"]
+    assert table.loc["seeds", "solver_cpu_s"] == ref["solver_cpu_s"]  # reuses the snapshots
+    # every variant's curves are comparable with the reference's; kappa where it has three
+    # filter widths (the small box and the coarse grid keep two: their kappa is n/a)
+    assert np.isfinite(table["width_curve_error_in_ref_halfwidths"]).all()
+    assert (table["width_curve_points"] > 0).all()
+    with_kappa = table.drop(index=["small_box", "coarse_grid"])
+    assert np.isfinite(with_kappa["kappa_error_in_ref_halfwidths"]).all()
+    assert (out / "tradeoff.png").stat().st_size > 10_000
+    html = (out / "tradeoff.html").read_text()
+    assert "few_snapshots" in html and "data:image/png;base64" in html
