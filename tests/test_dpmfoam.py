@@ -26,7 +26,9 @@ def test_plan_refuses_an_unstable_step(smoke):
     with pytest.raises(plan.UnstableStepError, match="Courant"):
         plan.plan_case(case, cfg, dt=1e-2)
     p = plan.plan_case(case, cfg)
-    assert p.dt * cfg["solver"]["impact_speed_vt"] * case.v_t / case.cell_size <= 0.3 + 1e-12
+    v_t = physics.wen_yu_terminal_velocity(case.d_p, 0.0, case.material)
+    assert v_t < case.v_t  # the Stokes velocity overstates the settling speed
+    assert p.dt * cfg["solver"]["impact_speed_vt"] * v_t / case.cell_size <= 0.3 + 1e-12
     assert p.collision_step < p.contact_time
     assert abs(p.steps_per_snapshot * p.dt - 0.004 * case.tau_p) < 1e-15
 

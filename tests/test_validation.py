@@ -119,24 +119,4 @@ def test_homogeneous_suspension_slip_and_momentum_budget(tmp_path):
     assert rms < 0.2, rms
 
 
-@pytest.mark.parametrize(
-    ("d_p", "phi"), [(75e-6, 0.02), (75e-6, 0.3), (300e-6, 0.02), (300e-6, 0.3)]
-)
-def test_extremes_complete_cleanly(tmp_path, d_p, phi):
-    """The corners of Table 1's range run their smoke duration: no NaN, nothing lost, all
-    particles in the box, momentum bounded (LIGGGHTS packs them, DPMFoam runs them)."""
-    from coarsedrag import stages
-
-    cfg = config.load("smoke")
-    cfg["cases"] = [{"d_p": d_p, "phi": phi}]
-    cfg["solver"]["tasks"] = 1
-    cfg = config.validate(cfg)
-    case = config.cases(cfg)[0]
-    p = plan.plan_case(case, cfg)
-    x = stages.initial_positions(case, cfg, tmp_path / "packing")
-    tmpl = dpmfoam.write_case(case, cfg, p, tmp_path / "tmpl", x)
-    runner.run_case(tmpl, tmp_path / "run", tmp_path / "log.txt")
-    s = openfoam.read_snapshot(tmp_path / "run", p.snapshot_times[-1])  # validates: no NaN
-    assert s.n_particles == case.n_particles
-    assert np.all((s.x >= 0) & (s.x < s.lengths))
-    assert np.abs(s.v).max() < 10 * case.v_t and np.abs(s.u_g).max() < 10 * case.v_t
+# The corners of the parameter space run through the whole chain in tests/test_extremes.py.

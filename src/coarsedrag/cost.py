@@ -127,12 +127,11 @@ def format_table(rows: list[dict[str, Any]]) -> str:
 
 
 def write_table(cfg: Mapping[str, Any], out: Path) -> Path:
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.name}.part")
-    tmp.write_text(format_table(table(cfg)))
-    tmp.replace(out)
-    return out
+    from .atomic import output
+
+    with output(out) as tmp:
+        tmp.write_text(format_table(table(cfg)))
+    return Path(out)
 
 
 def chunk_end_times(plan: Plan, chunks: int) -> list[float]:

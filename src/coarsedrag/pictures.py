@@ -69,6 +69,9 @@ def phi_picture(snap: Snapshot, out: Path, title: str = "") -> Path:
     axes[2].set_ylabel("y / $d_p$")
     fig.colorbar(im, ax=axes[1:], shrink=0.8, label=r"solid fraction $\phi$")
     fig.suptitle(title or f"t = {snap.time:.4g} s, N = {snap.n_particles:,}", fontsize=10)
-    fig.savefig(out, dpi=130)
+    from .atomic import output
+
+    with output(out) as tmp:
+        fig.savefig(tmp, dpi=130, format="png")
     plt.close(fig)
     return out

@@ -35,13 +35,18 @@ GREY = "0.6"
 
 
 def _save(fig, out_png: Path, plotted: pd.DataFrame) -> pd.DataFrame:
+    from .atomic import output
+
     out_png = Path(out_png)
-    out_png.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
-    fig.savefig(out_png)
-    fig.savefig(out_png.with_suffix(".pdf"))
+    # the data first, the PNG (the declared output) last: a PNG on disk means all three exist
+    with output(out_png.with_suffix(".csv")) as tmp:
+        plotted.reset_index(drop=True).to_csv(tmp, index=False)
+    with output(out_png.with_suffix(".pdf")) as tmp:
+        fig.savefig(tmp, format="pdf")
+    with output(out_png) as tmp:
+        fig.savefig(tmp, format="png")
     plt.close(fig)
-    plotted.reset_index(drop=True).to_csv(out_png.with_suffix(".csv"), index=False)
     return plotted
 
 

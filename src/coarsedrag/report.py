@@ -133,6 +133,8 @@ def write_html(
         html.escape(yaml.safe_dump({"versions": _versions(), "config": dict(cfg)}, sort_keys=False))
     )
     parts.append("</pre></body></html>")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text("\n".join(parts))
+    from .atomic import output
+
+    with output(out) as tmp:
+        tmp.write_text("\n".join(parts))
     return out

@@ -20,7 +20,6 @@ before any analysis sees the data.
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -107,52 +106,47 @@ def write(
     from . import xdmf
 
     validate(snap, str(path))
+    from .atomic import output
+
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.part-{os.getpid()}")
     opts: dict[str, Any] = {"compression": compression, "shuffle": True} if compression else {}
     if compression == "gzip":
         opts["compression_opts"] = 1  # level 1: nearly the size of the default, twice as fast
-    try:
-        with h5py.File(tmp, "w") as h5:
-            h5.attrs.update(
-                {
-                    "schema_version": SCHEMA_VERSION,
-                    "time": float(snap.time),
-                    "d_p": float(snap.d_p),
-                    "rho_p": float(snap.rho_p),
-                    "rho_g": float(snap.rho_g),
-                    "mu_g": float(snap.mu_g),
-                    "gravity": np.asarray(snap.gravity, dtype=np.float64),
-                    "backend": snap.backend,
-                    "source": snap.source,
-                    "units": "SI",
-                }
-            )
-            for key, value in snap.extra_attrs.items():
-                h5.attrs[key] = value
-            grid = h5.create_group("grid")
-            grid.attrs["origin"] = np.asarray(snap.origin, dtype=np.float64)
-            grid.attrs["spacing"] = np.asarray(snap.spacing, dtype=np.float64)
-            grid.attrs["shape"] = np.asarray(snap.shape, dtype=np.int64)
-            fields = h5.create_group("fields")
-            fields.create_dataset("phi", data=snap.phi, **opts)
-            fields.create_dataset("u_g", data=snap.u_g, **opts)
-            fields.create_dataset("p_g", data=snap.p_g, **opts)
-            parts = h5.create_group("particles")
-            parts.create_dataset("x", data=snap.x, **opts)
-            parts.create_dataset("v", data=snap.v, **opts)
-            parts.create_dataset("id", data=snap.ids, **opts)
-            if snap.f_drag is not None:
-                parts.create_dataset("f_drag", data=snap.f_drag, **opts)
-            if paraview:
-                xdmf.write_paraview_fields(h5, snap, **opts)
-        os.replace(tmp, path)
+    with output(path) as tmp, h5py.File(tmp, "w") as h5:
+        h5.attrs.update(
+            {
+                "schema_version": SCHEMA_VERSION,
+                "time": float(snap.time),
+                "d_p": float(snap.d_p),
+                "rho_p": float(snap.rho_p),
+                "rho_g": float(snap.rho_g),
+                "mu_g": float(snap.mu_g),
+                "gravity": np.asarray(snap.gravity, dtype=np.float64),
+                "backend": snap.backend,
+                "source": snap.source,
+                "units": "SI",
+            }
+        )
+        for key, value in snap.extra_attrs.items():
+            h5.attrs[key] = value
+        grid = h5.create_group("grid")
+        grid.attrs["origin"] = np.asarray(snap.origin, dtype=np.float64)
+        grid.attrs["spacing"] = np.asarray(snap.spacing, dtype=np.float64)
+        grid.attrs["shape"] = np.asarray(snap.shape, dtype=np.int64)
+        fields = h5.create_group("fields")
+        fields.create_dataset("phi", data=snap.phi, **opts)
+        fields.create_dataset("u_g", data=snap.u_g, **opts)
+        fields.create_dataset("p_g", data=snap.p_g, **opts)
+        parts = h5.create_group("particles")
+        parts.create_dataset("x", data=snap.x, **opts)
+        parts.create_dataset("v", data=snap.v, **opts)
+        parts.create_dataset("id", data=snap.ids, **opts)
+        if snap.f_drag is not None:
+            parts.create_dataset("f_drag", data=snap.f_drag, **opts)
         if paraview:
-            xdmf.write_sidecar(path, snap)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+            xdmf.write_paraview_fields(h5, snap, **opts)
+    if paraview:
+        xdmf.write_sidecar(path, snap)
     return path
 
 

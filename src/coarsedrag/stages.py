@@ -15,7 +15,7 @@ from typing import Any
 
 import pandas as pd
 
-from . import binning, coarsening, config, packing, plotting, snapshot
+from . import atomic, binning, coarsening, config, packing, plotting, snapshot
 from .cases import cfdem, dpmfoam, plan
 from .readers import openfoam
 
@@ -295,24 +295,18 @@ def figures(analysis_dir: Path, cfg: Mapping[str, Any], outdir: Path) -> list[Pa
 
 
 def _write_csv(table: pd.DataFrame, out: Path) -> None:
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.name}.part-{os.getpid()}")
-    table.to_csv(tmp, index=False)
-    os.replace(tmp, out)
+    with atomic.output(out) as tmp:
+        table.to_csv(tmp, index=False)
 
 
 def _write_table(table: pd.DataFrame, out: Path) -> None:
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.name}.part-{os.getpid()}")
-    table.to_parquet(tmp, index=False)
-    os.replace(tmp, out)
+    with atomic.output(out) as tmp:
+        table.to_parquet(tmp, index=False)
 
 
 def _write_json(out: Path, data: Mapping[str, Any]) -> None:
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(f".{out.name}.part-{os.getpid()}")
-    tmp.write_text(json.dumps(data, indent=2))
-    os.replace(tmp, out)
+    with atomic.output(out) as tmp:
+        tmp.write_text(json.dumps(data, indent=2))
 
 
 def picture(path: Path, out: Path, cfg: Mapping[str, Any], name: str) -> Path:

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from . import config
+from . import atomic, config
 
 KINDS = ("run", "filter", "subset")
 
@@ -398,9 +398,8 @@ def plot(table: pd.DataFrame, out: Path) -> Path:
     ax.set_ylabel("error / reference 95 % half-width\n(worst of kappa and the curves)")
     ax.set_ylim(bottom=-0.08 * max(1.0, ax.get_ylim()[1]))
     ax.set_title("speed against accuracy, one knob at a time")
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=130)
+    with atomic.output(out) as tmp:
+        fig.savefig(tmp, dpi=130, format="png")
     plt.close(fig)
     return out
 
@@ -429,19 +428,14 @@ reference interpolated in Δf), in units of the reference's 95 % half-width.</p>
 {body}
 </body></html>
 """
-    out = Path(out)
-    tmp = out.with_name(f".{out.name}.part")
-    tmp.write_text(text)
-    tmp.replace(out)
-    return out
+    with atomic.output(out) as tmp:
+        tmp.write_text(text)
+    return Path(out)
 
 
 def write_json(path: Path, data: Any) -> None:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.part")
-    tmp.write_text(json.dumps(data, indent=2))
-    tmp.replace(path)
+    with atomic.output(path) as tmp:
+        tmp.write_text(json.dumps(data, indent=2))
 
 
 def knob_text(overrides: Mapping[str, Any]) -> str:
@@ -492,9 +486,8 @@ def compare_stage(inputs: Any, cfg: Mapping[str, Any], outputs: Any) -> pd.DataF
         kinds,
         {name: knob_text(overrides[name]) for name in kinds},
     )
-    out = Path(outputs.table)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    table.to_csv(out, index=False)
+    with atomic.output(outputs.table) as tmp:
+        table.to_csv(tmp, index=False)
     plot(table, Path(outputs.figure))
     write_report(table, Path(outputs.figure), Path(outputs.html), str(cfg["scene"]))
     return table

@@ -1,7 +1,8 @@
 """Time steps and write schedule of a case, chosen from the physics.
 
 * Fluid step: the Courant limit ``cfl dx / U`` at the expected gas speed
-  ``U = impact_speed_vt v_t``, and a tenth of the particle relaxation time in the
+  ``U = impact_speed_vt v_t`` (v_t: the Wen & Yu terminal velocity of one particle, not the
+  Stokes one, which overstates it threefold at 300 um and fivefold at 500 um), and a tenth of the particle relaxation time in the
   densest expected packing; then shrunk so that a whole number of steps fits one
   snapshot interval.
 * Collisions: the Hertz contact time at the expected impact speed, resolved by
@@ -64,7 +65,8 @@ def plan_case(case: Case, cfg: Mapping[str, Any], *, dt: float | None = None) ->
     solver = cfg["solver"]
     sched = cfg["schedule"]
     mat = case.material
-    u_ref = solver["impact_speed_vt"] * case.v_t
+    v_settle = physics.wen_yu_terminal_velocity(case.d_p, 0.0, mat)
+    u_ref = solver["impact_speed_vt"] * v_settle
     dx = case.cell_size
     dt_cfl = solver["cfl"] * dx / u_ref
     eps_dense = 1.0 - min(0.6, 2.0 * case.phi)
@@ -73,7 +75,8 @@ def plan_case(case: Case, cfg: Mapping[str, Any], *, dt: float | None = None) ->
     dt_max = min(dt_cfl, dt_relax)
     interval = sched["snapshot_every_tau"] * case.tau_p
     reasons = [
-        f"case {case.name}: tau_p = {case.tau_p:.4g} s, v_t = {case.v_t:.4g} m/s, "
+        f"case {case.name}: tau_p = {case.tau_p:.4g} s, v_t = {case.v_t:.4g} m/s (Stokes), "
+        f"{v_settle:.4g} m/s (Wen & Yu), "
         f"Fr_p = {case.froude:.4g}, {case.n_particles} particles",
         f"fluid step limit from CFL {solver['cfl']} at U = {u_ref:.3g} m/s, dx = {dx:.3g} m: "
         f"{dt_cfl:.3g} s",

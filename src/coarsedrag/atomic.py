@@ -1,0 +1,62 @@
+"""Every output is written under a temporary name beside its target and renamed into place
+when complete, so an interrupted stage never leaves a file that looks whole, and a failed
+rewrite leaves the previous result untouched. OS failures (disk full, read-only or missing
+directory, a file where a directory should be) become one clear :class:`OutputError` that
+names the target."""
+
+from __future__ import annotations
+
+import errno
+import os
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+REASONS = {
+    errno.ENOSPC: "no space left on the device",
+    errno.EDQUOT: "disk quota exceeded",
+    errno.EROFS: "the file system is read-only",
+    errno.EACCES: "permission denied",
+    errno.EPERM: "operation not permitted",
+    errno.ENOTDIR: "a path component is a file, not a directory",
+    errno.EEXIST: "a path component is a file, not a directory",
+    errno.ENOENT: "the directory does not exist",
+}
+
+
+class OutputError(OSError):
+    """An output that could not be written; the message names it and why."""
+
+    def __str__(self) -> str:
+        return str(self.strerror)
+
+
+@contextmanager
+def output(target: str | Path) -> Iterator[Path]:
+    """``with output(path) as tmp:`` write ``tmp``; on success it replaces ``path``."""
+    target = Path(target)
+    tmp = target.with_name(f".{target.name}.part-{os.getpid()}")
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        yield tmp
+        os.replace(tmp, target)
+    except OSError as exc:
+        _discard(tmp)
+        if isinstance(exc, OutputError):
+            raise
+        reason = REASONS.get(exc.errno or 0, exc.strerror or str(exc))
+        raise OutputError(
+            exc.errno or 0,
+            f"cannot write {target}: {reason}; nothing was overwritten "
+            "(free space or fix the directory, then run again)",
+        ) from exc
+    except BaseException:
+        _discard(tmp)
+        raise
+
+
+def _discard(tmp: Path) -> None:
+    try:
+        tmp.unlink()
+    except OSError:
+        pass

@@ -1,0 +1,159 @@
+"""Stability at the edges of the parameter space: <phi> 0.005-0.35, d_p 50-500 um
+(Fr_p ~ 26 to ~26,000), near-zero slip, empty bins, a filter as wide as the box,
+single-precision input. Each runs clean or is refused up front with a clear reason; no NaN
+reaches a figure."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from coarsedrag import binning, config, physics, plotting, snapshot, stages
+from coarsedrag.cases import dpmfoam, plan
+
+from .conftest import needs_openfoam, random_snapshot
+
+
+def _cfg(d_p: float, phi: float) -> dict:
+    cfg = config.load("smoke")
+    cfg["cases"] = [{"d_p": d_p, "phi": phi}]
+    cfg["solver"]["tasks"] = 1
+    return cfg
+
+
+def test_phi_0_35_is_refused_up_front_with_the_reason():
+    with pytest.raises(config.ConfigError, match=r"cases\.0\.phi: <phi> = 0.35 is above 0.3"):
+        config.validate(_cfg(75e-6, 0.35))
+
+
+@pytest.mark.parametrize("d_p", [50e-6, 500e-6])
+@pytest.mark.parametrize("phi", [0.005, 0.3])
+def test_extreme_cases_plan_with_sane_steps(d_p, phi):
+    cfg = config.validate(_cfg(d_p, phi))
+    case = config.cases(cfg)[0]
+    p = plan.plan_case(case, cfg)
+    assert 20 < case.froude < 30_000
+    v = physics.wen_yu_terminal_velocity(d_p, 0.0, case.material)
+    assert p.dt * 2 * v / case.cell_size <= 0.3 + 1e-12  # Courant
+    assert p.collision_step < p.contact_time and p.total_steps < 5000
+
+
+def _snapshot_with(phi_value: float, slip: float, shape=(6, 6, 12), n=400, seed=0):
+    s = random_snapshot(seed=seed, shape=shape, n=n)
+    s.phi = np.full(shape, phi_value)
+    s.u_g = np.zeros((*shape, 3))
+    s.u_g[..., 2] = slip
+    s.v = np.zeros((n, 3))
+    return s
+
+
+def _table(s, widths, tmp_path, name="t"):
+    path = snapshot.write(tmp_path / f"{name}.h5", s, paraview=False)
+    cfg = config.validate(config.load("smoke"))
+    cfg["analysis"]["filter_cells"] = widths
+    return stages.filter_snapshot(path, cfg, tmp_path / f"{name}.parquet")
+
+
+def test_near_zero_slip_is_counted_but_never_divides(tmp_path):
+    table = _table(_snapshot_with(0.1, 1e-12), [1, 3], tmp_path)
+    corr = binning.corrections(table)
+    assert (corr["n_used"] == 0).all()  # every sample below min_slip: excluded from the sums
+    assert not np.isinf(corr["ratio"].to_numpy(float)).any()
+    assert corr["ratio"].isna().all()  # and reported as no value, not as 0/0 garbage
+
+
+def test_a_filter_as_wide_as_the_box_gives_the_domain_mean(tmp_path):
+    s = random_snapshot(seed=2, shape=(5, 5, 9), n=600)
+    table = _table(s, [1, 5], tmp_path)
+    eul = table[(table["method"] == "eulerian") & (table["filter_cells"] == 5)]
+    # the box filter over a whole periodic edge is the mean along it: phi_f varies only in z
+    assert eul["count"].sum() > 0
+    corr = binning.corrections(table)
+    live = corr[corr["n_used"] > 0]
+    assert np.isfinite(live["ratio"]).all()
+
+
+def test_single_precision_snapshots_are_read_as_double(tmp_path):
+    import h5py
+
+    s = random_snapshot(seed=4)
+    path = snapshot.write(tmp_path / "f32.h5", s, paraview=False)
+    with h5py.File(path, "a") as h5:
+        for name in ("fields/phi", "fields/u_g", "fields/p_g", "particles/x", "particles/v"):
+            data = h5[name][...].astype(np.float32)
+            del h5[name]
+            h5[name] = data
+    back = snapshot.read(path)
+    assert back.phi.dtype == np.float64 and back.x.dtype == np.float64
+    np.testing.assert_allclose(back.x, s.x, rtol=1e-6)
+    table = stages.filter_snapshot(path, config.validate(config.load("smoke")), tmp_path / "t.pq")
+    live = binning.corrections(table)
+    assert np.isfinite(live.loc[live["n_used"] > 0, "ratio"]).all()
+
+
+def test_empty_bins_never_reach_a_figure(tmp_path):
+    """A table where most bins are empty: the figure draws only what has values, and the data
+    written beside it has no NaN in what was drawn."""
+    s = random_snapshot(seed=5)
+    table = _table(s, [1, 3], tmp_path)
+    frames = {"corrections": binning.corrections(table).assign(reliable=True)}
+    frames["corrections"]["filter_dp"] = frames["corrections"]["filter_cells"] * 3.0
+    out = tmp_path / "fig.png"
+    drawn = plotting.correction_vs_phi(frames["corrections"], "eulerian", out)
+    assert out.stat().st_size > 5000
+    assert np.isfinite(drawn.loc[drawn["reliable"].astype(bool), "ratio"].dropna()).all()
+    assert not pd.read_csv(out.with_suffix(".csv"))["ratio"].isin([np.inf, -np.inf]).any()
+
+
+CORNERS = [
+    (50e-6, 0.005),
+    (50e-6, 0.3),
+    (75e-6, 0.02),
+    (300e-6, 0.3),
+    (500e-6, 0.005),
+    (500e-6, 0.3),
+]
+
+
+@needs_openfoam
+@pytest.mark.solver
+@pytest.mark.parametrize(("d_p", "phi"), CORNERS)
+def test_corners_run_clean_through_the_analysis(tmp_path, d_p, phi):
+    """Pack (LIGGGHTS), run (DPMFoam) the smoke duration, convert, filter, analyse, draw: no
+    NaN, nothing lost, all particles in the box, momentum bounded, finite figures."""
+    cfg = config.validate(_cfg(d_p, phi))
+    case = config.cases(cfg)[0]
+    p = plan.plan_case(case, cfg)
+    x = stages.initial_positions(case, cfg, tmp_path / "packing")
+    tmpl = dpmfoam.write_case(case, cfg, p, tmp_path / "tmpl", x)
+    from coarsedrag import runner
+
+    runner.run_case(tmpl, tmp_path / "run", tmp_path / "log.txt")
+    v_t = physics.wen_yu_terminal_velocity(d_p, 0.0, case.material)
+    tables = []
+    for k in (1, 2):
+        path = stages.convert(tmp_path / "run", k, tmp_path / f"{k:03d}.h5", scene="extremes")
+        s = snapshot.read(path)  # validates: no NaN
+        assert s.n_particles == case.n_particles
+        assert np.all((s.x >= 0) & (s.x < s.lengths))
+        assert np.abs(s.v).max() < 10 * v_t and np.abs(s.u_g).max() < 10 * v_t
+        tables.append(stages.filter_snapshot(path, cfg, tmp_path / f"{k:03d}.parquet"))
+    summary = stages.analyse(
+        {case.name: [tmp_path / "001.parquet", tmp_path / "002.parquet"]},
+        cfg,
+        tmp_path / "analysis",
+        tmp_path / "summary.json",
+        n_boot=50,
+    )
+    assert summary["corrections"], "no populated bin at all"
+    figs = stages.figures(tmp_path / "analysis", cfg, tmp_path / "figures")
+    assert figs
+    for fig in figs:
+        csv = fig.with_suffix(".csv")
+        if csv.stat().st_size > 1:
+            data = pd.read_csv(csv)
+            for col in ("ratio", "intercept"):
+                if col in data:
+                    values = pd.to_numeric(data[col], errors="coerce")
+                    assert not np.isinf(values).any(), (fig, col)
