@@ -149,6 +149,12 @@ def test_workflow_faults(tmp_path):
     while time.monotonic() < deadline and not list(snaps.glob("*.h5")):
         time.sleep(0.05)
     _kill_tree(first)
+    # a killed Snakemake leaves its lock; it says so and how to remove it (--unlock)
+    locked = subprocess.run(_smoke(tmp_path, "corrections"), env=env, capture_output=True,
+                            text=True)  # fmt: skip
+    assert locked.returncode != 0 and "--unlock" in locked.stderr
+    subprocess.run([*_smoke(tmp_path, "corrections"), "--unlock"], env=env, check=True,
+                   capture_output=True)  # fmt: skip
     again = subprocess.run(_smoke(tmp_path, "corrections"), env=env, capture_output=True,
                            text=True)  # fmt: skip
     assert again.returncode == 0, again.stderr[-2000:]

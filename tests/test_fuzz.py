@@ -97,3 +97,54 @@ def test_fuzzed_snapshots_are_refused_by_name(tmp_path_factory, target, kind):
             "fields/phi",
         )
         assert np.all(np.isfinite(snap.u_g))
+
+
+DUMP = (
+    "ITEM: TIMESTEP\n73\nITEM: NUMBER OF ATOMS\n3\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 2\n"
+    "ITEM: ATOMS id x y z vx vy vz\n1 0.1 0.2 0.3 0 0 -1\n2 0.5 0.5 1.5 0 0 -1\n"
+    "3 0.9 0.1 1.9 0 0 -1\n"
+)
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    cut=st.integers(0, len(DUMP)),
+    junk=st.text(max_size=12),
+    where=st.integers(0, len(DUMP)),
+    drop=st.booleans(),
+)
+def test_fuzzed_liggghts_dumps_are_read_or_refused_by_name(tmp_path_factory, cut, junk, where,
+                                                           drop):  # fmt: skip
+    """Truncated, corrupted or spliced dump frames: a DumpError naming the file, never another
+    exception; what is accepted is a consistent frame."""
+    from coarsedrag.readers import liggghts
+
+    text = DUMP[:cut] if drop else DUMP[:where] + junk + DUMP[where:]
+    path = tmp_path_factory.mktemp("d") / "dump.73"
+    path.write_text(text)
+    try:
+        frame = liggghts.read_frame(path, require=("id", "x", "y", "z", "vx", "vy", "vz"))
+    except liggghts.DumpError as err:
+        assert "dump.73" in str(err)
+    else:
+        assert frame.n == len(frame.columns["x"]) and np.all(np.isfinite(frame.vector("x", "y")))
+        assert np.all(np.diff(frame.columns["id"]) >= 0)
+
+
+def test_no_rule_runs_a_shell_command():
+    """Wildcards and config values never reach a shell: every rule runs a Python script (the
+    solvers are started by the library with argument lists, never through a shell), and
+    scene names and wildcards are restricted to [A-Za-z0-9_.-]."""
+    import re
+
+    rules = sorted((config.ROOT / "rules").glob("*.smk")) + [config.ROOT / "Snakefile"]
+    for path in rules:
+        text = path.read_text()
+        assert not re.search(r"^\s*(shell|run):", text, re.M), path
+    src = (config.ROOT / "src" / "coarsedrag").rglob("*.py")
+    for path in src:
+        assert "shell=True" not in path.read_text(), path
+    common = (config.ROOT / "rules" / "common.smk").read_text()
+    for constraint in re.findall(r'(\w+)=r"([^"]+)"', common):
+        assert re.fullmatch(r"[\[\]A-Za-z0-9_.\-+{}()?|\\]+", constraint[1]), constraint
+    assert config.schema()["properties"]["scene"]["pattern"] == "^[A-Za-z0-9_-]+$"
