@@ -3,8 +3,8 @@
 * Fluid step: the Courant limit ``cfl dx / U`` at the expected gas speed
   ``U = impact_speed_vt v_t`` (v_t: the Wen & Yu terminal velocity of one particle, not the
   Stokes one, which overstates it threefold at 300 um and fivefold at 500 um), and a tenth
-  of the particle relaxation time in the densest expected packing; then shrunk so that a whole number of steps fits one
-  snapshot interval.
+  of the particle relaxation time in the densest expected packing; then shrunk so that a
+  whole number of steps fits one snapshot interval.
 * Collisions: the Hertz contact time at the expected impact speed, resolved by
   ``collision_resolution_steps`` sub-steps (DPMFoam sub-cycles adaptively; the plan
   reports the expected number of sub-cycles per fluid step).
