@@ -66,9 +66,9 @@ properties:
       collision_resolution_steps: {type: integer, minimum: 5, default: 12}
       impact_speed_vt: {type: number, exclusiveMinimum: 0, default: 2.0}
       write_format:
-        enum: [ascii]
+        enum: [ascii, binary]
         default: ascii
-        description: "binary output is not read yet: refused up front, not after the run"
+        description: "binary: smaller and faster to write; converted to ascii by foamFormatConvert when read (dpmfoam/mppic, reconstructed times)"
       seed: {type: integer, minimum: 0, default: 1}
       packing:
         enum: [liggghts, random]

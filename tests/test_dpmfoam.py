@@ -167,3 +167,32 @@ def test_a_graded_mesh_is_refused_by_name(tmp_path, smoke):
     subprocess.run(["blockMesh"], cwd=d, capture_output=True, env=runner.foam_env(), check=True)
     with pytest.raises(openfoam.FoamReadError, match=r"points: the grid is not uniform along z"):
         openfoam.check_uniform_mesh(d, case.shape, np.asarray(case.lengths))
+
+
+def test_binary_output_reads_as_the_ascii_run(tmp_path, smoke):
+    """The same serial run written ascii (12 digits) and binary: the binary time is converted
+    by foamFormatConvert and read to the same snapshot, to the ascii file's precision."""
+    cfg, case = smoke
+    p = plan.plan_case(case, cfg)
+    x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=1)
+    snaps = {}
+    for fmt in ("ascii", "binary"):
+        c = config.validate({**cfg, "solver": {**cfg["solver"], "write_format": fmt, "tasks": 1}})
+        tmpl = dpmfoam.write_case(case, c, p, tmp_path / f"t-{fmt}", x)
+        runner.run_case(tmpl, tmp_path / fmt, tmp_path / f"{fmt}.log")
+        snaps[fmt] = openfoam.read_snapshot(tmp_path / fmt, p.snapshot_times[-1])
+    tdir = openfoam.nearest_time(tmp_path / "binary", p.snapshot_times[-1], 0.5 * p.dt)
+    assert openfoam.is_binary(tdir / "U.air")
+    assert openfoam.is_binary(tdir / "lagrangian" / "kinematicCloud" / "positions")
+    a, b = snaps["ascii"], snaps["binary"]
+    assert "foamFormatConvert" in b.source and b.n_particles == a.n_particles
+    np.testing.assert_array_equal(a.ids, b.ids)
+    np.testing.assert_allclose(b.x, a.x, rtol=0, atol=1e-9 * case.d_p)
+    np.testing.assert_allclose(b.v, a.v, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(b.u_g, a.u_g, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(b.phi, a.phi, rtol=1e-9, atol=1e-12)
+    # a truncated binary list is refused by name
+    origid = tdir / "lagrangian" / "kinematicCloud" / "origId"
+    origid.write_bytes(origid.read_bytes()[:-200])
+    with pytest.raises(openfoam.FoamReadError, match="origId: binary list of 660 entries"):
+        openfoam.read_binary_list(origid, 1, "label")

@@ -136,10 +136,11 @@ def _stream(cmd: Sequence[str], cwd: Path, log: TextIO, end_time: float, progres
             if now - last_report > 10.0 or t >= end_time * (1 - 1e-9):
                 last_report = now
                 frac = (t - t0) / max(end_time - t0, 1e-300)
-                eta = (now - start) * (1 - frac) / frac if frac > 0 else float("nan")
+                left = max(0.0, (now - start) * (1 - frac) / frac) if frac > 0 else None
+                eta = f"{left:.0f} s" if left is not None else "unknown yet"
                 progress.write(
                     f"[{cmd[-1] if cmd[-1] != '-parallel' else cmd[-2]}] simulated "
-                    f"{t:.5g} / {end_time:.5g} s ({100 * t / end_time:.1f} %), ETA {eta:.0f} s\n"
+                    f"{t:.5g} / {end_time:.5g} s ({100 * t / end_time:.1f} %), ETA {eta}\n"
                 )
                 progress.flush()
         proc.wait()

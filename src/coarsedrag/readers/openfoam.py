@@ -13,6 +13,7 @@ import json
 import re
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -52,16 +53,109 @@ def nearest_time(case: Path, time: float, tolerance: float) -> Path:
     return path
 
 
-def _body(path: Path) -> str:
+_BINARY = re.compile(rb"format\s+binary")
+
+
+def is_binary(path: Path) -> bool:
+    """Whether an OpenFOAM file says ``format binary`` in its header."""
     try:
-        text = path.read_text()
+        with open(path, "rb") as fh:
+            return _BINARY.search(fh.read(2000)) is not None
+    except FileNotFoundError:
+        return False
+
+
+def _body(path: Path) -> str:
+    if is_binary(path):
+        raise FoamReadError(
+            f"{path}: a binary file where an ascii one was expected (read_snapshot converts "
+            "binary times with foamFormatConvert; decomposed binary cases must be "
+            "reconstructed first)"
+        )
+    try:
+        return path.read_text()
     except FileNotFoundError:
         raise FoamReadError(f"{path}: missing") from None
-    if "format      binary" in text[:2000] or re.search(r"format\s+binary", text[:2000]):
+    except UnicodeDecodeError:
+        raise FoamReadError(f"{path}: not a text file (corrupt?)") from None
+
+
+_ARCH = re.compile(rb"arch\s+\"LSB;label=(\d+);scalar=(\d+)\"")
+_COUNT = re.compile(rb"\n(\d+)\s*([({])")
+
+
+def read_binary_list(path: Path, components: int, kind: str) -> NDArray[Any]:
+    """A binary IOField/List (``N(raw bytes)`` or uniform ``N{raw value}``) of ``kind``
+    ``label`` or ``scalar`` with ``components`` per entry, from the header's arch."""
+    raw = Path(path).read_bytes()
+    arch = _ARCH.search(raw[:2000])
+    label_bits, scalar_bits = (int(arch.group(1)), int(arch.group(2))) if arch else (32, 64)
+    bits = label_bits if kind == "label" else scalar_bits
+    dtype = np.dtype(f"<{'i' if kind == 'label' else 'f'}{bits // 8}")
+    start = raw.find(b"}", raw.find(b"FoamFile"))
+    m = _COUNT.search(raw, start)
+    if start < 0 or m is None:
+        raise FoamReadError(f"{path}: no binary list found")
+    n = int(m.group(1))
+    width = (1 if m.group(2) == b"{" else n) * components * dtype.itemsize
+    body = raw[m.end() : m.end() + width]
+    close = raw[m.end() + width : m.end() + width + 1]
+    if len(body) != width or close not in (b")", b"}"):
+        raise FoamReadError(f"{path}: binary list of {n} entries is truncated")
+    vals = np.frombuffer(body, dtype=dtype).reshape(-1, components)
+    if m.group(2) == b"{":
+        vals = np.broadcast_to(vals, (n, components))
+    return np.array(vals).squeeze(axis=1) if components == 1 else np.array(vals)
+
+
+def ascii_copy(case: Path, time_name: str, work: Path) -> Path:
+    """``case`` at ``time_name`` (mesh, fields, cloud) converted to ascii in ``work`` by
+    OpenFOAM's own ``foamFormatConvert`` at 17 significant digits (lossless for doubles).
+
+    Why this route: it is OpenFOAM's reader and writer for every class it writes (fields,
+    clouds, mesh), so no binary layout is guessed here; the run directory is not touched."""
+    import shutil
+    import subprocess
+
+    from ..runner import foam_env
+
+    case, work = Path(case), Path(work)
+    (work / "system").mkdir(parents=True, exist_ok=True)
+    control = (case / "system" / "controlDict").read_text()
+    for key, value in (("writeFormat", "ascii"), ("writePrecision", "17"),
+                       ("writeCompression", "off")):  # fmt: skip
+        control = re.sub(rf"(?m)^{key}\s+[^;]+;", f"{key} {value};", control)
+    (work / "system" / "controlDict").write_text(control)
+    shutil.copytree(
+        case / "constant", work / "constant", ignore=shutil.ignore_patterns(f"{CLOUD}Positions")
+    )
+    shutil.copytree(case / time_name, work / time_name)
+    shutil.copy2(case / "coarsedrag.json", work / "coarsedrag.json")
+    r = subprocess.run(
+        ["foamFormatConvert", "-case", str(work), "-constant", "-time", time_name],
+        capture_output=True, text=True, env=foam_env(),
+    )  # fmt: skip
+    if r.returncode != 0:
         raise FoamReadError(
-            f"{path}: binary OpenFOAM files are not supported yet; set solver.write_format: ascii"
+            f"{case / time_name}: foamFormatConvert could not convert this binary time to "
+            f"ascii (exit {r.returncode}): {r.stdout[-800:]}{r.stderr[-400:]}"
         )
-    return text
+    # v1912's foamFormatConvert turns the cloud's label fields into a uniform -1 (seen on
+    # origId): keep the binary originals, which read_cloud parses itself
+    for name in ("origId", "origProcId"):
+        src = case / time_name / "lagrangian" / CLOUD / name
+        if src.exists():
+            shutil.copy2(src, work / time_name / "lagrangian" / CLOUD / name)
+    return work
+
+
+def _binary_time(case: Path, tdir: Path) -> bool:
+    names = [
+        *(tdir / n for n in ("alpha.air", "U.air", "p")),
+        tdir / "lagrangian" / CLOUD / "positions",
+        case / "constant" / "polyMesh" / "points",
+    ]
+    return any(is_binary(p) for p in names)
 
 
 _LIST = re.compile(r"\n(\d+)\s*\(")
@@ -142,6 +236,12 @@ def read_cloud(time_dir: Path, cloud: str = CLOUD) -> CloudData:
     x = rows.reshape(n, 4)[:, :3].copy()
 
     def field(name: str, comps: int) -> NDArray[np.float64]:
+        if is_binary(base / name):
+            kind = "label" if name.startswith("orig") else "scalar"
+            vals = read_binary_list(base / name, comps, kind).astype(np.float64)
+            if vals.shape[0] != n:
+                raise FoamReadError(f"{base / name}: {vals.shape[0]} entries for {n} particles")
+            return vals
         text = _body(base / name)
         m = re.search(r"\n(\d+)\{([^}]*)\}", text)
         if m:  # uniform list: N{value}
@@ -247,6 +347,19 @@ def read_snapshot(
         sorted(case.glob("processor*"))[0] if decomposed and list(case.glob("processor*")) else case
     )
     tdir = nearest_time(where, time, tolerance if tolerance is not None else 0.5 * dt)
+    if _binary_time(case, tdir):
+        if decomposed:
+            raise FoamReadError(
+                f"{tdir}: binary and decomposed: reconstruct the case first (reconstructPar)"
+            )
+        import tempfile
+
+        with tempfile.TemporaryDirectory(prefix="coarsedrag-ascii-") as tmp:
+            converted = ascii_copy(case, tdir.name, Path(tmp))
+            snap = read_snapshot(converted, float(tdir.name), tolerance=0.5 * dt,
+                                 check_mesh=check_mesh)  # fmt: skip
+        snap.source = f"{tdir.resolve()} (binary; converted by foamFormatConvert)"
+        return snap
     shape = tuple(int(s) for s in meta["shape"])  # type: ignore[union-attr]
     lengths = np.asarray(meta["lengths"], dtype=np.float64)
     n_cells = int(np.prod(shape))
