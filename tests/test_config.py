@@ -150,3 +150,13 @@ def test_non_finite_and_huge_numbers_are_refused(demo):
     demo["domain"]["size_dp"][0] = 1.5e305  # found by the fuzz test: used to overflow
     problems, _ = _problems(demo)
     assert any(p.startswith("domain.size_dp.0") for p in problems)
+
+
+def test_binary_output_is_refused_for_cfdem_only():
+    cfg = config.load("paper")
+    cfg["solver"]["write_format"] = "binary"
+    with pytest.raises(config.ConfigError, match="binary is read for dpmfoam and mppic only"):
+        config.validate(cfg)
+    demo = config.load()
+    demo["solver"]["write_format"] = "binary"
+    assert config.validate(demo)["solver"]["write_format"] == "binary"

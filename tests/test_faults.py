@@ -94,11 +94,11 @@ def test_output_errors_name_the_file_and_keep_the_old_result(tmp_path, monkeypat
 
 @pytest.fixture
 def tiny_mount(tmp_path):
-    """A 256 kB tmpfs (root only; skipped where mounting is not allowed)."""
+    """A 4 MB tmpfs (root only; skipped where mounting is not allowed)."""
     where = tmp_path / "tiny"
     where.mkdir()
     r = subprocess.run(
-        ["mount", "-t", "tmpfs", "-o", "size=256k", "tmpfs", str(where)], capture_output=True
+        ["mount", "-t", "tmpfs", "-o", "size=4m", "tmpfs", str(where)], capture_output=True
     )
     if r.returncode != 0:
         pytest.skip("cannot mount a tmpfs here")
@@ -106,17 +106,46 @@ def tiny_mount(tmp_path):
     subprocess.run(["umount", "-l", str(where)], check=False)
 
 
+FULL_DISK = """
+import sys
+from pathlib import Path
+from coarsedrag import atomic, snapshot
+from tests.conftest import random_snapshot
+where, step = Path(sys.argv[1]), sys.argv[2]
+try:
+    if step == "keep":
+        snapshot.write(where / "keep.h5", random_snapshot(n=50))
+    elif step == "big":
+        snapshot.write(where / "big.h5", random_snapshot(n=200_000))
+    else:
+        snapshot.write(where / "keep.h5", random_snapshot(n=50))
+except atomic.OutputError as err:
+    print("OutputError:", err)
+    sys.exit(3)
+print("written")
+"""
+
+
+def _write_on(where: Path, step: str) -> subprocess.CompletedProcess:
+    """Each write in its own process, as each workflow job is (a write that fails on a full
+    disk leaves the HDF5 library's state unusable for the rest of that process)."""
+    return subprocess.run(
+        [sys.executable, "-c", FULL_DISK, str(where), step],
+        cwd=ROOT, capture_output=True, text=True,
+    )  # fmt: skip
+
+
 def test_a_full_and_a_read_only_disk_are_reported_clearly(tiny_mount):
-    snap = random_snapshot(n=20_000)
-    small = random_snapshot(n=50)
-    snapshot.write(tiny_mount / "keep.h5", small)
-    with pytest.raises(atomic.OutputError, match=r"big.h5: no space left on the device"):
-        snapshot.write(tiny_mount / "big.h5", snap)
+    assert _write_on(tiny_mount, "keep").returncode == 0
+    full = _write_on(tiny_mount, "big")
+    assert full.returncode == 3, full.stderr[-1000:]
+    assert "big.h5: no space left on the device" in full.stdout
+    assert "nothing was overwritten" in full.stdout
     assert not (tiny_mount / "big.h5").exists()
     assert snapshot.read(tiny_mount / "keep.h5").n_particles == 50  # untouched
     subprocess.run(["mount", "-o", "remount,ro", str(tiny_mount)], check=True)
-    with pytest.raises(atomic.OutputError, match=r"keep.h5: the file system is read-only"):
-        snapshot.write(tiny_mount / "keep.h5", small)
+    ro = _write_on(tiny_mount, "again")
+    assert ro.returncode == 3 and "keep.h5: the file system is read-only" in ro.stdout
     assert snapshot.read(tiny_mount / "keep.h5").n_particles == 50
 
 

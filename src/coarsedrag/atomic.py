@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import errno
 import os
+import shutil
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -53,6 +54,23 @@ def output(target: str | Path) -> Iterator[Path]:
     except BaseException:
         _discard(tmp)
         raise
+
+
+def ensure_space(target: str | Path, nbytes: int) -> None:
+    """Refuse up front (OutputError, ENOSPC) when the target's file system has less than
+    ``nbytes`` free: some writers (HDF5) cannot fail cleanly once the disk fills mid-write."""
+    target = Path(target)
+    where = target.parent
+    while not where.exists() and where != where.parent:
+        where = where.parent
+    free = shutil.disk_usage(where).free
+    if free < nbytes:
+        raise OutputError(
+            errno.ENOSPC,
+            f"cannot write {target}: no space left on the device ({free / 1e6:.3g} MB free, "
+            f"about {nbytes / 1e6:.3g} MB needed); nothing was overwritten "
+            "(free space, then run again)",
+        )
 
 
 def _discard(tmp: Path) -> None:

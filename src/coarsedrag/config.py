@@ -191,6 +191,11 @@ def semantic_problems(cfg: Mapping[str, Any]) -> list[str]:
                 )
     if cfg["backend"] == "cfdem" and cfg["solver"]["tasks"] < 1:
         problems.append("solver.tasks: cfdem needs at least one task")
+    if cfg["backend"] == "cfdem" and cfg["solver"]["write_format"] != "ascii":
+        problems.append(
+            "solver.write_format: binary is read for dpmfoam and mppic only; the cfdem reader "
+            "needs ascii CFD fields"
+        )
     return problems
 
 

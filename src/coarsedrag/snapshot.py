@@ -106,9 +106,13 @@ def write(
     from . import xdmf
 
     validate(snap, str(path))
-    from .atomic import output
+    from .atomic import ensure_space, output
 
     path = Path(path)
+    arrays = [snap.phi, snap.u_g, snap.p_g, snap.x, snap.v, snap.ids, snap.f_drag]
+    raw = sum(np.asarray(a).nbytes for a in arrays if a is not None)
+    # uncompressed size (+ the ParaView copies of the fields) is an upper bound of the file
+    ensure_space(path, int(raw + (snap.phi.nbytes * 5 if paraview else 0) + 2**20))
     opts: dict[str, Any] = {"compression": compression, "shuffle": True} if compression else {}
     if compression == "gzip":
         opts["compression_opts"] = 1  # level 1: nearly the size of the default, twice as fast
