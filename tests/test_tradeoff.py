@@ -76,6 +76,22 @@ def _analysis(d: Path, kappa: float, shift: float) -> Path:
             "reliable": True,
         }
     ).to_csv(d / "extrapolation.csv", index=False)
+    widths = np.repeat([9.0, 15.0], len(phi))
+    n = len(widths)
+    pd.DataFrame(
+        {
+            "method": "eulerian",
+            "direction": "z",
+            "n_p": 1,
+            "filter_dp": widths,
+            "phi_lo": np.tile(phi, n // len(phi)),
+            "phi_hi": np.tile(phi, n // len(phi)) + 0.02,
+            "ratio": 0.6 + shift + 0.01 * widths,
+            "ratio_lo": 0.55 + shift + 0.01 * widths,
+            "ratio_hi": 0.65 + shift + 0.01 * widths,
+            "reliable": True,
+        }
+    ).to_csv(d / "corrections.csv", index=False)
     return d
 
 
@@ -99,9 +115,35 @@ def test_compare_measures_errors_in_reference_halfwidths(tmp_path):
     assert r.loc["near", "curve_rms_error"] == pytest.approx(0.02)
     assert r.loc["near", "curve_error_in_ref_halfwidths"] == pytest.approx(0.4)
     assert r.loc["far", "cost_ratio"] == pytest.approx(0.1)
+    # the curves at the variant's widths: same widths here, shifted by 0.02 and 0.2
+    assert r.loc["near", "width_curve_rms_error"] == pytest.approx(0.02)
+    assert r.loc["far", "width_curve_error_in_ref_halfwidths"] == pytest.approx(4.0)
+    assert r.loc["near", "width_curve_points"] == 20
     text = tradeoff.verdicts(table)
     assert "near (a): saves 50 % CPU; within the reference's own 95 % uncertainty" in text
     assert "far (b): saves 90 % CPU; 4.0x the reference's 95 % half-width away" in text
+
+
+def test_width_curves_are_compared_with_the_interpolated_reference():
+    ref = pd.DataFrame(
+        {
+            "method": "eulerian",
+            "direction": "z",
+            "n_p": 1,
+            "phi_lo": 0.1,
+            "phi_hi": 0.12,
+            "filter_dp": [9.0, 15.0],
+            "ratio": [0.69, 0.75],
+            "ratio_lo": [0.64, 0.70],
+            "ratio_hi": [0.74, 0.80],
+            "reliable": True,
+        }
+    )
+    var = ref.iloc[:1].assign(filter_dp=[12.0], ratio=[0.75])
+    rms, scaled, points = tradeoff._width_curve_errors(ref, var)
+    assert points == 1 and rms == pytest.approx(0.03) and scaled == pytest.approx(0.6)
+    outside = ref.iloc[:1].assign(filter_dp=[21.0])  # beyond the reference's widths: skipped
+    assert tradeoff._width_curve_errors(ref, outside)[2] == 0
 
 
 CI_SCENE = """scene: tradeoffci

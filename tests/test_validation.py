@@ -72,8 +72,11 @@ def test_homogeneous_suspension_slip_and_momentum_budget(tmp_path):
     """660 particles at <phi> = 0.1 in the smoke box, 2 ranks, to 2 tau_p.
 
     The slip the particles see (gas of their cell minus their velocity, what DPMFoam's drag
-    uses) settles within 5 % of the Wen-Yu (model-B) slip at <phi>, and the total drag carries
-    the buoyant weight of the solids within 2 %. The domain-mean slip is larger (about 25 %
+    uses) lies between the Wen-Yu (model-B) slip at their own cells' phi and the one at <phi>:
+    within 5 % of the former, within 7 % of the latter. (The particles sit in denser than mean
+    cells: with ~5 particles per 3 d_p cell the particle-weighted cell phi is ~0.13, not 0.1;
+    seen 4-6 % below Wen-Yu at <phi>, varying by 1.5 % between snapshots.) The total drag
+    carries the buoyant weight of the solids within 2 %. The domain-mean slip is larger (about 25 %
     here): particles drag the gas of their own 3 d_p cells with them -- the self-induced
     velocity of point-particle CFD-DEM on fine grids, worth knowing when reading corrections.
     """
@@ -101,7 +104,23 @@ def test_homogeneous_suspension_slip_and_momentum_budget(tmp_path):
     local = np.mean(
         [(filtering.interpolate(s.u_g, s.x, s.spacing, "cell") - s.v)[:, 2].mean() for s in snaps]
     )
-    assert local == pytest.approx(expected, rel=0.05)
+
+    def wen_yu_slip(phi: float) -> float:
+        return brentq(
+            lambda w: physics.wen_yu_beta_openfoam(phi, w, case.d_p, m.rho_g, m.mu_g) * w - weight,
+            1e-6,
+            5.0,
+        )
+
+    own = []
+    for s in snaps:
+        phi_cell = np.round(filtering.interpolate(s.phi, s.x, s.spacing, "cell"), 8)
+        values, inverse = np.unique(phi_cell, return_inverse=True)
+        own.append(np.array([wen_yu_slip(v) for v in values])[inverse].mean())
+    own_slip = float(np.mean(own))
+    assert own_slip < local < expected
+    assert local == pytest.approx(own_slip, rel=0.05)
+    assert local == pytest.approx(expected, rel=0.07)
     budget = checks.case_checks(snaps, "cell")
     assert np.mean(budget.drag_over_weight) == pytest.approx(1.0, abs=0.02)
     assert np.mean([s.mean_slip()[2] for s in snaps]) > local  # the self-induced velocity

@@ -285,7 +285,7 @@ def compare(
         def csv(name: str) -> pd.DataFrame:
             try:
                 return pd.read_csv(Path(d) / name)
-            except pd.errors.EmptyDataError:  # nothing fittable (e.g. a tiny smoke box)
+            except (pd.errors.EmptyDataError, FileNotFoundError):  # nothing fittable
                 return pd.DataFrame()
 
         return csv("kappa.csv"), csv("extrapolation.csv"), csv("corrections.csv")

@@ -81,12 +81,7 @@ def read_snapshot(case: Path, time: float, *, check_mesh: bool = True) -> Snapsh
     p = rho_g * p_kin
     return Snapshot(
         time=float(tdir.name),
-        d_p=float(meta["d_p"]),  # type: ignore[arg-type]
-        rho_p=float(mat["rho_p"]),
-        rho_g=rho_g,
-        mu_g=float(mat["mu_g"]),
-        gravity=np.array([0.0, 0.0, -float(mat["gravity"])]),
-        origin=np.zeros(3),
+        **openfoam.snapshot_constants(meta),  # type: ignore[arg-type]
         spacing=lengths / np.asarray(shape),
         phi=1.0 - eps,
         u_g=u_g,

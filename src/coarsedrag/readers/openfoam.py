@@ -261,6 +261,20 @@ def read_cloud(time_dir: Path, cloud: str = CLOUD) -> CloudData:
     return CloudData(x=x, v=v, ids=ids, d=d)
 
 
+def snapshot_constants(meta: dict[str, object]) -> dict[str, object]:
+    """The Snapshot fields every reader takes from a case's coarsedrag.json."""
+    mat = meta["material"]
+    assert isinstance(mat, dict)
+    return {
+        "d_p": float(meta["d_p"]),  # type: ignore[arg-type]
+        "rho_p": float(mat["rho_p"]),
+        "rho_g": float(mat["rho_g"]),
+        "mu_g": float(mat["mu_g"]),
+        "gravity": np.array([0.0, 0.0, -float(mat["gravity"])]),
+        "origin": np.zeros(3),
+    }
+
+
 def case_metadata(case: Path) -> dict[str, object]:
     path = Path(case) / "coarsedrag.json"
     try:
@@ -389,12 +403,7 @@ def read_snapshot(
     x[x >= lengths] = 0.0  # guard against round-up of mod at the upper face
     return Snapshot(
         time=float(tdir.name),
-        d_p=float(meta["d_p"]),  # type: ignore[arg-type]
-        rho_p=float(mat["rho_p"]),
-        rho_g=rho_g,
-        mu_g=float(mat["mu_g"]),
-        gravity=np.array([0.0, 0.0, -float(mat["gravity"])]),
-        origin=np.zeros(3),
+        **snapshot_constants(meta),  # type: ignore[arg-type]
         spacing=spacing,
         phi=1.0 - alpha,
         u_g=u_g,
