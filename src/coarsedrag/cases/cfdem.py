@@ -310,23 +310,16 @@ def write_case(case: Case, cfg: Mapping[str, Any], plan: Plan, directory: Path) 
     control = dpmfoam._control_dict(case, plan, cfg, APPLICATION)
     control["functions"] = {}
     foamdict.write(cfd / "system" / "controlDict", control)
-    foamdict.write(
-        cfd / "system" / "fvSchemes",
+    schemes = dpmfoam.fv_schemes(
         {
-            "ddtSchemes": {"default": "Euler"},
-            "gradSchemes": {"default": "Gauss linear"},
-            "divSchemes": {
-                "default": "Gauss linear",
-                "div(phi,U)": "Gauss limitedLinearV 1",
-                "div((viscousTerm*dev2(grad(U).T())))": "Gauss linear",
-                "div((nuEff*dev2(T(grad(U)))))": "Gauss linear",
-            },
-            "laplacianSchemes": {"default": "Gauss linear corrected"},
-            "interpolationSchemes": {"default": "linear"},
-            "snGradSchemes": {"default": "corrected"},
-            "fluxRequired": {"default": "no", "p": None},
-        },
+            "default": "Gauss linear",
+            "div(phi,U)": "Gauss limitedLinearV 1",
+            "div((viscousTerm*dev2(grad(U).T())))": "Gauss linear",
+            "div((nuEff*dev2(T(grad(U)))))": "Gauss linear",
+        }
     )
+    schemes["fluxRequired"] = {"default": "no", "p": None}
+    foamdict.write(cfd / "system" / "fvSchemes", schemes)
     pcg = {"solver": "PCG", "preconditioner": "DIC", "tolerance": 1e-8}
     foamdict.write(
         cfd / "system" / "fvSolution",

@@ -140,16 +140,20 @@ def _control_dict(
     }
 
 
-def _fv_schemes() -> dict[str, Any]:
+DPM_DIV_SCHEMES = {
+    "default": "none",
+    "div(alphaPhi.air,U.air)": "Gauss linearUpwindV unlimited",
+    "div(((alpha.air*nuEff.air)*dev2(T(grad(U.air)))))": "Gauss linear",
+    "div(phiGByA,kinematicCloud:alpha)": "Gauss linear",
+}
+
+
+def fv_schemes(div: Mapping[str, str] = DPM_DIV_SCHEMES) -> dict[str, Any]:
+    """Second order in space, Euler in time; ``div`` names the solver's convection terms."""
     return {
         "ddtSchemes": {"default": "Euler"},
         "gradSchemes": {"default": "Gauss linear"},
-        "divSchemes": {
-            "default": "none",
-            "div(alphaPhi.air,U.air)": "Gauss linearUpwindV unlimited",
-            "div(((alpha.air*nuEff.air)*dev2(T(grad(U.air)))))": "Gauss linear",
-            "div(phiGByA,kinematicCloud:alpha)": "Gauss linear",
-        },
+        "divSchemes": dict(div),
         "laplacianSchemes": {"default": "Gauss linear corrected"},
         "interpolationSchemes": {"default": "linear"},
         "snGradSchemes": {"default": "corrected"},
@@ -326,7 +330,7 @@ def write_case(
     (d / "system").mkdir(parents=True, exist_ok=True)
     (d / "system" / "blockMeshDict").write_text(body + f"boundary\n{_boundary_list(block)};\n")
     foamdict.write(d / "system" / "controlDict", _control_dict(case, plan, cfg, application))
-    foamdict.write(d / "system" / "fvSchemes", _fv_schemes())
+    foamdict.write(d / "system" / "fvSchemes", fv_schemes())
     foamdict.write(d / "system" / "fvSolution", _fv_solution())
     tasks = int(cfg["solver"]["tasks"])
     foamdict.write(
