@@ -404,7 +404,9 @@ def checks_figure(times, slip, ratio, tau_p: float, out_png: Path, *, title: str
         fig, (a, b) = plt.subplots(2, 1, sharex=True, figsize=(5.0, 4.4))
         a.plot(t, slip, "o-", ms=3)
         a.set_ylabel("mean slip $w_z$ [m/s]")
-        a.set_title(title, fontsize=9)
+        import textwrap
+
+        a.set_title("\n".join(textwrap.wrap(title, 70)), fontsize=8)
         b.plot(t, ratio, "s-", ms=3, color="C3")
         b.axhline(1.0, color="k", lw=0.8, ls="--")
         b.set_ylabel("drag / buoyant weight")
