@@ -5,7 +5,7 @@ import json
 from collections import defaultdict
 from pathlib import Path
 
-from coarsedrag import stages, tradeoff
+from coarsedrag import atomic, stages, tradeoff
 
 vcfg = tradeoff.variant_config(snakemake.config, snakemake.params.variant)
 kind = snakemake.params.kind
@@ -23,4 +23,4 @@ for path in snapshots:
     out = workdir / "corrections" / case / f"{path.stem}.parquet"
     stages.filter_snapshot(path, vcfg, out)
     tables[case].append(str(out))
-tradeoff.write_json(Path(snakemake.output[0]), dict(tables))
+atomic.write_json(Path(snakemake.output[0]), dict(tables))

@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from coarsedrag import tradeoff
+from coarsedrag import atomic, tradeoff
 
 vcfg = tradeoff.variant_config(snakemake.config, snakemake.params.variant)
 with open(snakemake.log[0], "a") as log:
@@ -13,4 +13,4 @@ with open(snakemake.log[0], "a") as log:
         tasks=int(snakemake.resources.tasks),
         mpi=str(snakemake.resources.mpi),
     )
-tradeoff.write_json(Path(snakemake.output[0]), paths)
+atomic.write_json(Path(snakemake.output[0]), paths)

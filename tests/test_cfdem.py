@@ -5,6 +5,7 @@ into snapshots that go through the analysis."""
 from __future__ import annotations
 
 import json
+import math
 import shutil
 import subprocess
 from pathlib import Path
@@ -276,7 +277,17 @@ def test_cost_model_and_chunks():
     p = plan.plan_case(c, cfg)
     est = cost.estimate(c, cfg, p)
     assert 31.0e6 < est.n_particles < 32.0e6
-    assert est.core_hours > 1000 and est.chunks >= 1
+    par = cfg["cost"]
+    assert est.dem_steps == p.total_steps * p.collision_substeps
+    core_s = (
+        par["dem_particle_step_s"] * est.n_particles * est.dem_steps
+        + par["cfd_cell_step_s"] * est.cells * est.cfd_steps
+    )
+    assert est.core_hours == pytest.approx(core_s / 3600, rel=1e-12)
+    assert est.wall_hours == pytest.approx(par["safety"] * est.core_hours / 256, rel=1e-12)
+    assert est.chunks == math.ceil(est.wall_hours / par["max_runtime_h"]) > 1
+    # the default figure is calibrated on the paper's > 150 h on 256 cores for this case
+    assert est.core_hours == pytest.approx(150 * 256, rel=0.1)
     ends = cost.chunk_end_times(p, 4)
     assert len(ends) == 4 and abs(ends[-1] - p.end_time) < 1e-12 * p.end_time
     assert all(b > a for a, b in zip(ends, ends[1:], strict=False))

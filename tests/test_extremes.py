@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from coarsedrag import binning, config, physics, plotting, snapshot, stages
+from coarsedrag import binning, config, filtering, physics, plotting, snapshot, stages
 from coarsedrag.cases import dpmfoam, plan
 
 from .conftest import needs_openfoam, random_snapshot
@@ -65,9 +65,12 @@ def test_near_zero_slip_is_counted_but_never_divides(tmp_path):
 
 def test_a_filter_as_wide_as_the_box_gives_the_domain_mean(tmp_path):
     s = random_snapshot(seed=2, shape=(5, 5, 9), n=600)
+    # the box filter over a whole periodic edge is the mean along it: phi_f varies only in z
+    wide = filtering.box_filter(s.phi, 5)
+    np.testing.assert_allclose(wide, np.broadcast_to(wide[:1, :1, :], wide.shape), rtol=1e-12)
+    np.testing.assert_allclose(wide.mean(), s.phi.mean(), rtol=1e-12)
     table = _table(s, [1, 5], tmp_path)
     eul = table[(table["method"] == "eulerian") & (table["filter_cells"] == 5)]
-    # the box filter over a whole periodic edge is the mean along it: phi_f varies only in z
     assert eul["count"].sum() > 0
     corr = binning.corrections(table)
     live = corr[corr["n_used"] > 0]
@@ -97,13 +100,15 @@ def test_empty_bins_never_reach_a_figure(tmp_path):
     written beside it has no NaN in what was drawn."""
     s = random_snapshot(seed=5)
     table = _table(s, [1, 3], tmp_path)
-    frames = {"corrections": binning.corrections(table).assign(reliable=True)}
-    frames["corrections"]["filter_dp"] = frames["corrections"]["filter_cells"] * 3.0
+    corr = binning.corrections(table).assign(reliable=True)
+    corr["filter_dp"] = corr["filter_cells"] * 3.0
+    eul = corr[corr["method"] == "eulerian"]
+    assert eul["ratio"].isna().any() and eul["ratio"].notna().any()  # empty and live bins
     out = tmp_path / "fig.png"
-    drawn = plotting.correction_vs_phi(frames["corrections"], "eulerian", out)
+    plotting.correction_vs_phi(corr, "eulerian", out)
     assert out.stat().st_size > 5000
-    assert np.isfinite(drawn.loc[drawn["reliable"].astype(bool), "ratio"].dropna()).all()
-    assert not pd.read_csv(out.with_suffix(".csv"))["ratio"].isin([np.inf, -np.inf]).any()
+    data = pd.read_csv(out.with_suffix(".csv"))
+    assert len(data) and not np.isinf(pd.to_numeric(data["ratio"], errors="coerce")).any()
 
 
 CORNERS = [

@@ -89,7 +89,7 @@ def test_output_errors_name_the_file_and_keep_the_old_result(tmp_path, monkeypat
     blocker = tmp_path / "results"
     blocker.write_text("a file where a directory should be")
     with pytest.raises(atomic.OutputError, match="results/x.json: .*not a directory"):
-        stages._write_json(blocker / "x.json", {})
+        atomic.write_json(blocker / "x.json", {})
 
 
 @pytest.fixture

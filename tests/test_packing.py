@@ -5,7 +5,7 @@ import shutil
 import numpy as np
 import pytest
 
-from coarsedrag import config, packing
+from coarsedrag import config, packing, physics
 
 needs_liggghts = pytest.mark.skipif(shutil.which("liggghts") is None, reason="no LIGGGHTS")
 L = (24 * 75e-6, 24 * 75e-6, 48 * 75e-6)
@@ -24,23 +24,21 @@ def face_share(x, lengths, shell):
 @pytest.mark.parametrize("phi", [0.02, 0.3])
 def test_liggghts_packing_exact_overlap_free_uniform(tmp_path, phi):
     n = int(round(phi * np.prod(L) / (np.pi / 6 * D**3)))
-    kw = dict(rho_p=1500, young=1e6, poisson=0.42, restitution=0.9, friction=0.5, seed=2)
-    x = packing.liggghts_packing(n, L, D, tmp_path / "a", **kw)
+    mat = physics.Material()  # Table 1
+    x = packing.liggghts_packing(n, L, D, tmp_path / "a", mat, seed=2)
     assert x.shape == (n, 3)
     assert np.all((x >= 0) & (x < np.asarray(L)))
     assert packing.min_periodic_distance(x, L) >= D  # no overlap, across the faces too
     near, vol = face_share(x, L, 2 * D)
     sigma = np.sqrt(vol * (1 - vol) / n)
     assert abs(near - vol) < 4 * sigma + 0.005, (near, vol)  # no thin outer layer
-    again = packing.liggghts_packing(n, L, D, tmp_path / "b", **kw)
+    again = packing.liggghts_packing(n, L, D, tmp_path / "b", mat, seed=2)
     np.testing.assert_array_equal(x, again)  # seeded: reproducible
     assert (tmp_path / "a" / "in.liggghts_pack").exists()
 
 
 def test_liggghts_input_uses_prime_seeds_and_exact_count():
-    text = packing.liggghts_input(
-        1234, L, D, rho_p=1500, young=1e6, poisson=0.42, restitution=0.9, friction=0.5, seed=5
-    )
+    text = packing.liggghts_input(1234, L, D, physics.Material(), seed=5)
     assert "particles_in_region 1234" in text and "group extra id > 1234" in text
     assert "soft_particles yes" in text
     seeds = [

@@ -62,7 +62,8 @@ def test_paper_dry_run_lists_the_whole_study_fast(tmp_path):
     assert counts["analyse"] == 1 and counts["draw_picture"] == 9 and counts["check_case"] == 9
     assert counts["aggregate_case"] == 9
     # the solver jobs carry the cost model's runtime and memory, 256 srun tasks, 1 cpu each
-    jobs = [j for j in out.split("rule run_solver:")[1:]]
+    jobs = out.split("rule run_solver:")[1:]
+    assert len(jobs) == counts["run_solver"]
     for job in jobs:
         case = re.search(r"wildcards: case=([^,]+), chunk=(\d+)", job)
         res = re.search(r"resources: (.*)", job)

@@ -56,6 +56,15 @@ def output(target: str | Path) -> Iterator[Path]:
         raise
 
 
+def write_json(target: str | Path, data: object) -> Path:
+    """``data`` as indented JSON, atomically."""
+    import json
+
+    with output(target) as tmp:
+        tmp.write_text(json.dumps(data, indent=2))
+    return Path(target)
+
+
 def ensure_space(target: str | Path, nbytes: int) -> None:
     """Refuse up front (OutputError, ENOSPC) when the target's file system has less than
     ``nbytes`` free: some writers (HDF5) cannot fail cleanly once the disk fills mid-write."""

@@ -62,10 +62,7 @@ def estimate(case: Case, cfg: Mapping[str, Any], plan: Plan) -> Estimate:
     par = {k: float(v) for k, v in cfg["cost"].items()}
     backend = str(cfg["backend"])
     tasks = int(cfg["solver"]["tasks"])
-    if backend == "mppic":
-        per_step = 1
-    else:
-        per_step = max(1, math.ceil(plan.dt / plan.collision_step * (1.0 - 1e-12)))
+    per_step = 1 if backend == "mppic" else plan.collision_substeps
     cfd_steps = plan.total_steps
     dem_steps = cfd_steps * per_step
     cells = math.prod(case.shape)

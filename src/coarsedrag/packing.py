@@ -14,6 +14,9 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
+from . import physics
+from .physics import Material
+
 
 class PackingError(RuntimeError):
     pass
@@ -73,24 +76,38 @@ def min_periodic_distance(x: NDArray[np.float64], lengths: tuple[float, float, f
 
 # ------------------------------------------------------------------------- LIGGGHTS
 
-LIGGGHTS_TEMPLATE = """# coarsedrag: initial packing of {n} particles of {d_p:.6g} m, periodic box
-atom_style sphere
+
+def contact_commands(m: Material) -> str:
+    """LIGGGHTS material properties and the Hertz pair style of Table 1's particles; shared by
+    the packing and the coupled run, so both see the same contacts."""
+    return (
+        f"fix m1 all property/global youngsModulus peratomtype {m.young:.6g}\n"
+        f"fix m2 all property/global poissonsRatio peratomtype {m.poisson:.6g}\n"
+        f"fix m3 all property/global coefficientRestitution peratomtypepair 1 "
+        f"{m.restitution:.6g}\n"
+        f"fix m4 all property/global coefficientFriction peratomtypepair 1 {m.friction:.6g}\n"
+        "pair_style gran model hertz tangential history\n"
+        "pair_coeff * *"
+    )
+
+
+#: the set-up lines every coarsedrag LIGGGHTS input starts with: spheres in a fully periodic
+#: SI box; Table 1's Y = 1 MPa is below LIGGGHTS' SI floor of 5 MPa, hence soft_particles
+PERIODIC_SI = """atom_style granular
 atom_modify map array
 boundary p p p
 newton off
 communicate single vel yes
 units si
-soft_particles yes
+soft_particles yes"""
+
+LIGGGHTS_TEMPLATE = """# coarsedrag: initial packing of {n} particles of {d_p:.6g} m, periodic box
+{header}
 region domain block 0 {lx:.12g} 0 {ly:.12g} 0 {lz:.12g} units box
 create_box 1 domain
 neighbor {skin:.6g} bin
 neigh_modify delay 0
-fix m1 all property/global youngsModulus peratomtype {young:.6g}
-fix m2 all property/global poissonsRatio peratomtype {poisson:.6g}
-fix m3 all property/global coefficientRestitution peratomtypepair 1 {restitution:.6g}
-fix m4 all property/global coefficientFriction peratomtypepair 1 {friction:.6g}
-pair_style gran model hertz tangential history
-pair_coeff * *
+{contacts}
 timestep {dt:.6g}
 # inflated by {inflate:.3g} so that the shaken and relaxed packing has no overlap at d_p
 fix pts all particletemplate/sphere {seed1} atom_type 1 density constant {rho_p:.6g} &
@@ -113,12 +130,8 @@ def liggghts_input(
     n: int,
     lengths: tuple[float, float, float],
     d_p: float,
+    material: Material,
     *,
-    rho_p: float,
-    young: float,
-    poisson: float,
-    restitution: float,
-    friction: float,
     seed: int = 1,
     inflate: float = 0.03,
     shake_steps: int = 2000,
@@ -127,14 +140,11 @@ def liggghts_input(
     dump: str = "packing.dump",
 ) -> str:
     """The ``in.liggghts_pack`` text: insert/pack of exactly ``n`` spheres, then shake and relax."""
-    from . import physics
-
-    mat = physics.Material(rho_p=rho_p, young=young, poisson=poisson)
     shake_speed = 0.3
     big = d_p * (1 + inflate)
-    t_c = physics.hertz_contact_time(big, mat, 3 * shake_speed)
+    t_c = physics.hertz_contact_time(big, material, 3 * shake_speed)
     dt = t_c / 50.0
-    mass = physics.particle_mass(big, rho_p)
+    mass = physics.particle_mass(big, material.rho_p)
     passes = (
         "variable nat equal atoms\n"
         + "\n".join(
@@ -156,16 +166,14 @@ def liggghts_input(
         ly=lengths[1],
         lz=lengths[2],
         skin=0.2 * big,
-        young=young,
-        poisson=poisson,
-        restitution=restitution,
-        friction=friction,
+        header=PERIODIC_SI,
+        contacts=contact_commands(material),
         dt=dt,
         inflate=inflate,
         seed1=primes[0],
         seed2=primes[1],
         passes=passes,
-        rho_p=rho_p,
+        rho_p=material.rho_p,
         radius=big / 2,
         shake_speed=shake_speed,
         shake_steps=shake_steps,
@@ -198,12 +206,8 @@ def liggghts_packing(
     lengths: tuple[float, float, float],
     d_p: float,
     workdir: str | Path,
+    material: Material,
     *,
-    rho_p: float,
-    young: float,
-    poisson: float,
-    restitution: float,
-    friction: float,
     seed: int = 1,
     executable: str = "liggghts",
 ) -> NDArray[np.float64]:
@@ -215,17 +219,7 @@ def liggghts_packing(
         raise PackingError(f"{executable} not found; install it (apt install liggghts)")
     work = Path(workdir)
     work.mkdir(parents=True, exist_ok=True)
-    text = liggghts_input(
-        n,
-        lengths,
-        d_p,
-        rho_p=rho_p,
-        young=young,
-        poisson=poisson,
-        restitution=restitution,
-        friction=friction,
-        seed=seed,
-    )
+    text = liggghts_input(n, lengths, d_p, material, seed=seed)
     (work / "in.liggghts_pack").write_text(text)
     # (Debian's LIGGGHTS 3.8 segfaults at exit with "-screen none": keep the screen, discard it)
     proc = subprocess.run(

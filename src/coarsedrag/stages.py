@@ -63,18 +63,8 @@ def initial_positions(case: config.Case, cfg: Mapping[str, Any], workdir: Path):
     seed = int(cfg["solver"]["seed"])
     if cfg["solver"].get("packing", "liggghts") == "random":
         return packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=seed)
-    m = case.material
     return packing.liggghts_packing(
-        case.n_particles,
-        case.lengths,
-        case.d_p,
-        workdir,
-        rho_p=m.rho_p,
-        young=m.young,
-        poisson=m.poisson,
-        restitution=m.restitution,
-        friction=m.friction,
-        seed=seed,
+        case.n_particles, case.lengths, case.d_p, workdir, case.material, seed=seed
     )
 
 
@@ -91,7 +81,7 @@ def simulate(
     from .runner import run_case
 
     summary = run_case(template, rundir, log, tasks=tasks, mpi=mpi, until=until)
-    _write_json(done, summary)
+    atomic.write_json(done, summary)
 
 
 def finish_run(chunks: Sequence[Path], out: Path) -> None:
@@ -100,7 +90,7 @@ def finish_run(chunks: Sequence[Path], out: Path) -> None:
     last = parts[-1]
     if not last.get("complete", True):
         raise RuntimeError(f"{chunks[-1]}: the last chunk did not reach the end time")
-    _write_json(out, {**last, "chunks": len(parts)})
+    atomic.write_json(out, {**last, "chunks": len(parts)})
 
 
 def convert(rundir: Path, index: int, out: Path, scene: str) -> Path:
@@ -229,7 +219,7 @@ def analyse(
         "extrapolation": _records(ext_df),
         "corrections": _records(corr_df[corr_df["n_used"] > 0]),
     }
-    _write_json(Path(summary_path), summary)
+    atomic.write_json(summary_path, summary)
     return summary
 
 
@@ -304,11 +294,6 @@ def _write_table(table: pd.DataFrame, out: Path) -> None:
         table.to_parquet(tmp, index=False)
 
 
-def _write_json(out: Path, data: Mapping[str, Any]) -> None:
-    with atomic.output(out) as tmp:
-        tmp.write_text(json.dumps(data, indent=2))
-
-
 def picture(path: Path, out: Path, cfg: Mapping[str, Any], name: str) -> Path:
     """The Fig. 2-style picture of one snapshot."""
     from . import pictures
@@ -332,7 +317,7 @@ def check_case(
     snaps = [snapshot.read(p) for p in paths]
     result = checks.case_checks(snaps, cfg["solver"]["interpolation"]).to_dict()
     result["case"] = name
-    _write_json(out_json, result)
+    atomic.write_json(out_json, result)
     plotting.checks_figure(
         result["times"],
         result["slip_z"],

@@ -19,7 +19,6 @@ correction curve (reliable bins of both), in absolute terms and in units of the 
 
 from __future__ import annotations
 
-import json
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -433,11 +432,6 @@ reference interpolated in Δf), in units of the reference's 95 % half-width.</p>
     return Path(out)
 
 
-def write_json(path: Path, data: Any) -> None:
-    with atomic.output(path) as tmp:
-        tmp.write_text(json.dumps(data, indent=2))
-
-
 def knob_text(overrides: Mapping[str, Any]) -> str:
     def flat(d: Mapping[str, Any], prefix: str = "") -> list[str]:
         out = []
@@ -463,11 +457,10 @@ def compare_stage(inputs: Any, cfg: Mapping[str, Any], outputs: Any) -> pd.DataF
     gen, run = cpu_seconds(inputs.ref_generate), cpu_seconds(inputs.ref_run)
     convert, filt = list(inputs.ref_convert), list(inputs.ref_filter)
     costs = {"reference": (gen + run + cpu_seconds(convert), cpu_seconds(filt))}
-    sched = cfg["schedule"]
-    import math
+    from .cases.plan import plan_case
 
-    warm = math.ceil(sched["warmup_tau"] / sched["snapshot_every_tau"] - 1e-9)
-    n = int(sched["snapshots"])
+    ref_plan = plan_case(config.cases(cfg)[0], cfg)  # the schedule is the scene's, not a case's
+    warm, n = ref_plan.warmup_intervals, ref_plan.snapshots
     for name, kind in kinds.items():
         post = cpu_seconds([inputs[f"filter_{name}"]])
         if kind == "run":

@@ -30,12 +30,11 @@ the cluster.
 from __future__ import annotations
 
 import json
-import math
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from .. import foamdict, packing, physics
+from .. import foamdict, packing
 from ..config import Case
 from . import dpmfoam
 from .plan import Plan
@@ -49,33 +48,10 @@ PATCHES = ("xmin", "xmax", "ymin", "ymax", "zmin", "zmax")
 DUMP_COLUMNS = "id x y z vx vy vz fx fy fz f_dragforce[1] f_dragforce[2] f_dragforce[3] radius"
 
 
-def decomposition(shape: tuple[int, int, int], tasks: int) -> tuple[int, int, int]:
-    """Ranks along x, y, z (used by both decomposePar and LIGGGHTS ``processors``): the
-    factorisation of ``tasks`` with the most nearly cubic subdomains, preferring even splits."""
-    best: tuple[float, tuple[int, int, int]] | None = None
-    for a in range(1, tasks + 1):
-        if tasks % a:
-            continue
-        for b in range(1, tasks // a + 1):
-            if (tasks // a) % b:
-                continue
-            n = (a, b, tasks // (a * b))
-            if any(k > s for k, s in zip(n, shape, strict=True)):
-                continue
-            sub = [s / k for s, k in zip(shape, n, strict=True)]
-            uneven = sum(s % k != 0 for s, k in zip(shape, n, strict=True))
-            score = max(sub) / min(sub) + 10.0 * uneven
-            if best is None or score < best[0]:
-                best = (score, n)
-    if best is None:
-        raise ValueError(f"cannot split a {shape} grid into {tasks} subdomains")
-    return best[1]
-
-
 def dem_steps(plan: Plan) -> tuple[int, float]:
     """DEM steps per CFD step (``couple_every``) and the DEM step: the Hertz-resolving
     collision step, shrunk so that a whole number of them fills one fluid step."""
-    every = max(1, math.ceil(plan.dt / plan.collision_step * (1.0 - 1e-12)))
+    every = plan.collision_substeps
     return every, plan.dt / every
 
 
@@ -177,11 +153,7 @@ def init_input(case: Case, cfg: Mapping[str, Any]) -> str:
         case.n_particles,
         case.lengths,
         case.d_p,
-        rho_p=m.rho_p,
-        young=m.young,
-        poisson=m.poisson,
-        restitution=m.restitution,
-        friction=m.friction,
+        case.material,
         seed=int(cfg["solver"]["seed"]),
         dump="post/packing.dump",
     )
@@ -210,25 +182,13 @@ def run_input(case: Case, cfg: Mapping[str, Any], plan: Plan, grid: tuple[int, i
     dump_every = every * plan.steps_per_snapshot
     return f"""# coarsedrag: coupled run of {case.name}, {case.n_particles} particles (from CFD/)
 log ../DEM/log.liggghts
-atom_style granular
-atom_modify map array
-boundary p p p
-newton off
-communicate single vel yes
-units si
-# Table 1's Y = 1 MPa is below LIGGGHTS' SI default floor of 5 MPa
-soft_particles yes
+{packing.PERIODIC_SI}
 processors {grid[0]} {grid[1]} {grid[2]}
 # the latest restart: written by in.liggghts_init, then replaced at every CFD write by Allrun
 read_restart ../DEM/{RESTART}
 neighbor {0.2 * case.d_p:.6g} bin
 neigh_modify every 1 delay 0 check yes
-fix m1 all property/global youngsModulus peratomtype {m.young:.6g}
-fix m2 all property/global poissonsRatio peratomtype {m.poisson:.6g}
-fix m3 all property/global coefficientRestitution peratomtypepair 1 {m.restitution:.6g}
-fix m4 all property/global coefficientFriction peratomtypepair 1 {m.friction:.6g}
-pair_style gran model hertz tangential history
-pair_coeff * *
+{packing.contact_commands(m)}
 # Hertz contact time at the expected impact speed {plan.contact_time:.4g} s; DEM step {dt_dem:.6g} s
 timestep {dt_dem!r}
 fix gravi all gravity {m.gravity:.6g} vector 0.0 0.0 -1.0
@@ -299,7 +259,7 @@ def write_case(case: Case, cfg: Mapping[str, Any], plan: Plan, directory: Path) 
     d = Path(directory)
     cfd, dem = d / "CFD", d / "DEM"
     tasks = int(cfg["solver"]["tasks"])
-    grid = decomposition(case.shape, tasks)
+    grid = dpmfoam.decomposition(case.shape, tasks, split_z=True)
     every, dt_dem = dem_steps(plan)
     block = dpmfoam._block_mesh(case)
     body = foamdict.dumps({k: v for k, v in block.items() if k != "boundary"}, "blockMeshDict")
@@ -406,11 +366,9 @@ def write_case(case: Case, cfg: Mapping[str, Any], plan: Plan, directory: Path) 
         "decomposition": grid,
         "snapshot_times": plan.snapshot_times,
         "snapshot_steps": plan.snapshot_steps,
-        "pressure_jump": 0.0,
         "plan": list(plan.reasons),
         "material": {k: getattr(m, k) for k in m.__dataclass_fields__},
         "interpolation": cfg["solver"]["interpolation"],
-        "tsuji_alpha": physics.tsuji_alpha(m.restitution),
     }
     (d / "coarsedrag.json").write_text(json.dumps(meta, indent=2))
     return d

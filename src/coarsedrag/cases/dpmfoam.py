@@ -34,22 +34,28 @@ def pressure_jump(case: Case) -> float:
     return -rho_bar * m.gravity * case.lengths[2] / m.rho_g
 
 
-def decomposition(shape: tuple[int, int, int], tasks: int) -> tuple[int, int, int]:
-    """Ranks along x, y, z for ``tasks`` subdomains (Debian's OpenFOAM has no scotch).
+def decomposition(
+    shape: tuple[int, int, int], tasks: int, *, split_z: bool = False
+) -> tuple[int, int, int]:
+    """Ranks along x, y, z for ``tasks`` subdomains (``method simple``: Debian's OpenFOAM has
+    no scotch): the factorisation with the most nearly cubic (square, without ``split_z``)
+    subdomains, preferring even splits.
 
-    Never along z: a split there turns the z-cyclic pair into processorCyclic patches,
-    where the fixedJump drive is silently lost (seen with v1912: the gas stays at rest).
-    Among the x-y factorisations, the one with the most nearly square subdomains that
-    divides the cells evenly."""
+    DPMFoam never splits along z: a split there turns the z-cyclic pair into processorCyclic
+    patches, where the fixedJump drive is silently lost (seen with v1912: the gas stays at
+    rest). The cfdem backend has no fixedJump and splits z too."""
+    axes = 3 if split_z else 2
     best: tuple[float, tuple[int, int, int]] | None = None
     for a in range(1, tasks + 1):
         if tasks % a:
             continue
-        for b in (tasks // a,):
-            n = (a, b, 1)
+        for b in range(1, tasks // a + 1):
+            if (tasks // a) % b or (not split_z and a * b != tasks):
+                continue
+            n = (a, b, tasks // (a * b))
             if any(k > s for k, s in zip(n, shape, strict=True)):
                 continue
-            sub = [s / k for s, k in zip(shape[:2], n[:2], strict=True)]
+            sub = [s / k for s, k in zip(shape[:axes], n[:axes], strict=True)]
             uneven = sum(s % k != 0 for s, k in zip(shape, n, strict=True))
             score = max(sub) / min(sub) + 10.0 * uneven
             if best is None or score < best[0]:

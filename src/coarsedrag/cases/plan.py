@@ -49,6 +49,11 @@ class Plan:
         return [s * self.dt for s in self.snapshot_steps]
 
     @property
+    def collision_substeps(self) -> int:
+        """Collision steps per fluid step: DPMFoam's sub-cycles, CFDEM's coupling interval."""
+        return max(1, math.ceil(self.dt / self.collision_step * (1.0 - 1e-12)))
+
+    @property
     def end_time(self) -> float:
         return self.snapshot_times[-1]
 
@@ -104,7 +109,7 @@ def plan_case(case: Case, cfg: Mapping[str, Any], *, dt: float | None = None) ->
     reasons.append(
         f"Hertz contact time at {u_ref:.3g} m/s: {t_c:.3g} s; collision sub-step "
         f"{dt_c:.3g} s ({solver['collision_resolution_steps']} per contact), about "
-        f"{max(1, math.ceil(dt / dt_c))} sub-cycles per fluid step"
+        f"{max(1, math.ceil(dt / dt_c * (1.0 - 1e-12)))} sub-cycles per fluid step"
     )
     plan = Plan(dt, steps, warm, int(sched["snapshots"]), t_c, dt_c, tuple(reasons))
     plan = Plan(**{**plan.__dict__, "reasons": (*reasons, _schedule_line(plan))})
