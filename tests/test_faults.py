@@ -86,6 +86,22 @@ def test_output_errors_name_the_file_and_keep_the_old_result(tmp_path, monkeypat
         stages._write_table(pd.DataFrame({"a": [2.0]}), out)
     assert out.read_bytes() == before
     assert [p.name for p in tmp_path.iterdir()] == ["table.parquet"]  # no temporary left
+
+    # a writer that turns the full disk into another error while handling it (matplotlib's
+    # PDF backend: AttributeError 'Stream' object has no attribute 'pos')
+    def pdf_backend(path):
+        try:
+            raise OSError(errno.ENOSPC, "No space left on device")
+        except OSError:
+            raise AttributeError("'Stream' object has no attribute 'pos'") from None
+
+    with pytest.raises(atomic.OutputError, match=r"fig.pdf: no space left on the device"):
+        with atomic.output(tmp_path / "fig.pdf") as tmp:
+            pdf_backend(tmp)
+    with pytest.raises(ValueError, match="not about the disk"):  # other errors pass unchanged
+        with atomic.output(tmp_path / "fig.pdf"):
+            raise ValueError("not about the disk")
+    assert not (tmp_path / "fig.pdf").exists()
     blocker = tmp_path / "results"
     blocker.write_text("a file where a directory should be")
     with pytest.raises(atomic.OutputError, match="results/x.json: .*not a directory"):

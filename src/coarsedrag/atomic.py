@@ -41,19 +41,32 @@ def output(target: str | Path) -> Iterator[Path]:
         target.parent.mkdir(parents=True, exist_ok=True)
         yield tmp
         os.replace(tmp, target)
-    except OSError as exc:
+    except BaseException as exc:
         _discard(tmp)
         if isinstance(exc, OutputError):
             raise
-        reason = REASONS.get(exc.errno or 0, exc.strerror or str(exc))
+        cause = _os_error(exc)
+        if cause is None:
+            raise
+        reason = REASONS.get(cause.errno or 0, cause.strerror or str(cause))
         raise OutputError(
-            exc.errno or 0,
+            cause.errno or 0,
             f"cannot write {target}: {reason}; nothing was overwritten "
             "(free space or fix the directory, then run again)",
         ) from exc
-    except BaseException:
-        _discard(tmp)
-        raise
+
+
+def _os_error(exc: BaseException) -> OSError | None:
+    """The OSError behind ``exc``: itself, or one in its chain (writers such as matplotlib's
+    PDF backend turn a full disk into an unrelated error raised while handling it)."""
+    seen: set[int] = set()
+    e: BaseException | None = exc
+    while e is not None and id(e) not in seen:
+        if isinstance(e, OSError):
+            return e
+        seen.add(id(e))
+        e = e.__cause__ or e.__context__
+    return None
 
 
 def write_json(target: str | Path, data: object) -> Path:
