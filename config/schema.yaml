@@ -69,6 +69,10 @@ properties:
         enum: [ascii, binary]
         default: ascii
         description: "binary: smaller and faster to write; converted to ascii by foamFormatConvert when read (dpmfoam/mppic, reconstructed times)"
+      drive_correction:
+        type: boolean
+        default: true
+        description: "dpmfoam/mppic: at each restart (chunk or resume) after the warm-up, shift the fixedJump when the mixture momentum drifts steadily by more than 0.2 % of the solids' buoyant weight (drive.py; corrections in the run's coarsedrag.drive.json)"
       seed: {type: integer, minimum: 0, default: 1}
       packing:
         enum: [liggghts, random]

@@ -36,7 +36,8 @@ rule draw_picture:
 
 rule check_case:
     input:
-        get_snapshots,
+        snapshots=get_snapshots,
+        run=f"{RES}/simulate/{{case}}.json",
     output:
         json=f"{RES}/checks/{{case}}.json",
         figure=report(

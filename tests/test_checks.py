@@ -36,3 +36,25 @@ def test_case_checks_warn_when_not_steady():
     assert not result.steady and result.message.startswith("WARNING")
     assert len(result.drag_over_weight) == 4 and np.all(np.isfinite(result.drag_over_weight))
     assert result.to_dict()["times"] == [0.1] * 4
+
+
+def test_the_mixture_momentum_sentence_balanced_drifting_and_unmeasured(tmp_path):
+    window = {"t0": 0.01, "t1": 0.02, "rate": 0.003, "steps": 40}
+    balanced = {"measured": True, "window": window, "corrections": [{"time": 0.01}],
+                "t": [0.01, 0.015, 0.02], "p_over_weight": [0.0, 1.5e-5, 3e-5]}  # fmt: skip
+    rate, n, text = checks.mixture_message(balanced)
+    assert rate == 0.003 and n == 1 and "balanced" in text and "1 drive correction" in text
+    drifting = {**balanced, "window": {**window, "rate": -0.04}, "corrections": []}
+    rate, n, text = checks.mixture_message(drifting)
+    assert n == 0 and "WARNING" in text and "-4.00 %" in text
+    assert checks.mixture_message(None)[0] is None
+    assert "cfdem" in checks.mixture_message({"measured": False, "why": "cfdem: none"})[2]
+    s = random_snapshot(seed=4)
+    result = checks.case_checks([s, s, s], momentum=drifting)
+    assert result.mixture_rate == -0.04 and "WARNING: the mixture momentum" in result.message
+    from coarsedrag import plotting
+
+    png = plotting.checks_figure(result.times, result.slip_z, result.drag_over_weight, 0.02,
+                                 tmp_path / "c.png", momentum=balanced)  # fmt: skip
+    table = png.with_suffix(".csv").read_text()
+    assert png.exists() and "mixture_momentum_over_W_tau" in table

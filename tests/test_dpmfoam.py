@@ -111,6 +111,19 @@ def test_dpmfoam_runs_and_converts(tmp_path, smoke):
     path = snapshot.write(tmp_path / "s.h5", snap)
     back = snapshot.read(path)
     assert np.array_equal(back.x, snap.x) and np.array_equal(back.u_g, snap.u_g)
+    # the per-step momentum series (gas function object, cloud log lines): every step once,
+    # and at a written time the same momentum the snapshot holds
+    series = openfoam.momentum_series(tmp_path / "run")
+    assert series.t.size == p.snapshot_steps[-1]
+    np.testing.assert_allclose(np.diff(series.t), p.dt, rtol=1e-6)
+    k = int(np.argmin(abs(series.t - snap.time)))
+    cell = float(np.prod(snap.spacing))
+    gas = snap.rho_g * ((1 - snap.phi)[..., None] * snap.u_g).sum(axis=(0, 1, 2)) * cell
+    particles = physics.particle_mass(snap.d_p, snap.rho_p) * snap.v.sum(axis=0)
+    np.testing.assert_allclose(series.gas[k], gas, rtol=1e-6, atol=1e-9 * abs(gas[2]))
+    np.testing.assert_allclose(
+        series.particles[k], particles, rtol=1e-6, atol=1e-6 * abs(particles[2])
+    )
     # rerunning a finished run does nothing and loses nothing
     again = runner.run_case(tmpl, tmp_path / "run", tmp_path / "log.txt")
     assert again["written"] == summary["written"]
@@ -191,6 +204,13 @@ def test_binary_output_reads_as_the_ascii_run(tmp_path, smoke):
     np.testing.assert_allclose(b.v, a.v, rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(b.u_g, a.u_g, rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(b.phi, a.phi, rtol=1e-9, atol=1e-12)
+    # the drive is read from, and corrected in, a binary p file (its boundary entries are text)
+    p_file = tdir / "p"
+    assert openfoam.pressure_jump_in(p_file) == pytest.approx(dpmfoam.pressure_jump(case))
+    openfoam.set_pressure_jump(p_file, -1.25)
+    assert openfoam.pressure_jump_in(p_file) == -1.25 and openfoam.is_binary(p_file)
+    again = openfoam.read_snapshot(tmp_path / "binary", p.snapshot_times[-1])  # still OpenFOAM's
+    np.testing.assert_array_equal(again.u_g, b.u_g)
     # a truncated binary list is refused by name
     origid = tdir / "lagrangian" / "kinematicCloud" / "origId"
     origid.write_bytes(origid.read_bytes()[:-200])

@@ -18,7 +18,10 @@ from .conftest import needs_openfoam
 
 ROOT = config.ROOT
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
-LONGER = "schedule:\n  warmup_tau: 0.004\n  snapshot_every_tau: 0.004\n  snapshots: 8\n"
+LONGER = (
+    "schedule:\n  warmup_tau: 0.004\n  snapshot_every_tau: 0.004\n  snapshots: 8\n"
+    "solver:\n  drive_correction: false\n"  # compared with an uninterrupted run (test_drive.py)
+)
 pytestmark = [needs_openfoam, pytest.mark.solver, pytest.mark.workflow]
 
 
@@ -145,6 +148,14 @@ def test_kill_and_resume_loses_and_duplicates_nothing(tmp_path, whole):
     assert np.allclose(reconstructed, after)
     assert after[: len(before) - 1] == before[: len(before) - 1]  # nothing lost
     assert len(after) == len(set(np.round(after, 12))) == 10  # 0 + 1 warm-up + 8, no duplicate
+    # the per-step momentum series: the steps a killed run wrote past its latest complete
+    # time are superseded by the resumed ones, so every step appears once
+    from coarsedrag.readers import openfoam
+
+    series = openfoam.momentum_series(rundir)
+    steps = np.diff(series.t) / json.loads((rundir / "coarsedrag.json").read_text())["dt"]
+    np.testing.assert_allclose(steps, 1.0, rtol=1e-6)
+    assert series.t[-1] == pytest.approx(after[-1])
     log = (killed / "results/smoke/logs/simulate/d75_phi0.100.chunk1.log").read_text()
     assert log.count("DPMFoam -parallel") == 2 or log.count("$ DPMFoam") == 2
     assert_same_run(killed, whole)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from coarsedrag import config, physics, runner
+from coarsedrag import config, drive, physics, runner
 from coarsedrag.cases import dpmfoam, plan
 from coarsedrag.readers import openfoam
 
@@ -65,7 +65,7 @@ def test_single_particle_settles_at_the_wen_yu_terminal_velocity(tmp_path):
 
     result = checks.case_checks(snaps, "cell")
     assert result.steady, result.message
-    assert abs(result.budget_error) < 0.02, result.message
+    assert abs(result.budget_error) < 0.01, result.message
 
 
 def test_homogeneous_suspension_slip_and_momentum_budget(tmp_path):
@@ -76,9 +76,11 @@ def test_homogeneous_suspension_slip_and_momentum_budget(tmp_path):
     within 5 % of the former, within 7 % of the latter. (The particles sit in denser than mean
     cells: with ~5 particles per 3 d_p cell the particle-weighted cell phi is ~0.13, not 0.1;
     seen 4-6 % below Wen-Yu at <phi>, varying by 1.5 % between snapshots.) The total drag
-    carries the buoyant weight of the solids within 2 %. The domain-mean slip is larger (about 25 %
-    here): particles drag the gas of their own 3 d_p cells with them -- the self-induced
-    velocity of point-particle CFD-DEM on fine grids, worth knowing when reading corrections.
+    carries the buoyant weight of the solids within 1 %, and the mixture momentum is
+    balanced within 1 % of it after the drive correction at the end of the warm-up. The
+    domain-mean slip is larger (about 25 % here): particles drag the gas of their own 3 d_p
+    cells with them -- the self-induced velocity of point-particle CFD-DEM on fine grids,
+    worth knowing when reading corrections.
     """
     from scipy.optimize import brentq
 
@@ -122,7 +124,15 @@ def test_homogeneous_suspension_slip_and_momentum_budget(tmp_path):
     assert local == pytest.approx(own_slip, rel=0.05)
     assert local == pytest.approx(expected, rel=0.07)
     budget = checks.case_checks(snaps, "cell")
-    assert np.mean(budget.drag_over_weight) == pytest.approx(1.0, abs=0.02)
+    # the momentum budget over the steady window, both ways: the drag carries the solids'
+    # buoyant weight, and the mixture momentum is balanced (the drive was corrected at the
+    # end of the warm-up: seen +1.0 % of the weight before, +0.1 % after)
+    assert np.mean(budget.drag_over_weight) == pytest.approx(1.0, abs=0.01)
+    corrections = drive.read_log(tmp_path / "run")
+    warm = p.warmup_intervals * p.steps_per_snapshot * p.dt
+    assert [c["time"] for c in corrections] == [pytest.approx(warm)]
+    rate = runner.mixture_rate(tmp_path / "run")
+    assert rate is not None and rate.t0 >= corrections[0]["time"] and abs(rate.rate) < 0.01
     assert np.mean([s.mean_slip()[2] for s in snaps]) > local  # the self-induced velocity
     # the drag recomputed from the snapshot as the solver computes it matches what the solver
     # itself transferred to the gas in that step (kinematicCloud:UTrans), in total and per cell

@@ -10,12 +10,17 @@
   (beta_i / eps, gas velocity and voidage of their cell) and gravity with gas buoyancy, so
   at steady state the total drag equals N V_p (rho_p - rho_g) |g|. The drag is recomputed
   from each snapshot the way the solver computes it, and its ratio to that weight reported.
+* **Mixture momentum.** Where the solver kept the per-step series (DPMFoam/MPPICFoam, see
+  ``drive.py``), the rate of the box's total momentum over the steady window -- zero when
+  the drive balances the mixture weight -- in units of the same weight, and the drive
+  corrections made between restart chunks. More than ``MIXTURE_TOLERANCE``: a warning.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
+from typing import Any
 
 import numpy as np
 
@@ -32,6 +37,8 @@ class CaseChecks:
     drift: float
     budget_error: float
     message: str
+    mixture_rate: float | None = None
+    corrections: int = 0
 
     def to_dict(self) -> dict[str, object]:
         return asdict(self)
@@ -64,8 +71,42 @@ def steady_state(values: Sequence[float], tolerance: float = 0.05) -> tuple[bool
     return bool(drift < tolerance and halves < tolerance), float(max(drift, halves))
 
 
+MIXTURE_TOLERANCE = 0.01  # of the solids' buoyant weight
+
+
+def mixture_message(momentum: Mapping[str, Any] | None) -> tuple[float | None, int, str]:
+    """(rate, number of corrections, sentence) from a run's ``mixture_momentum`` summary."""
+    if not momentum or not momentum.get("measured"):
+        why = (momentum or {}).get("why", "no run summary")
+        return None, 0, f" Mixture momentum not measured ({why})."
+    corrections = len(momentum.get("corrections", []))
+    fixed = f"; {corrections} drive correction(s) between restart chunks" if corrections else ""
+    window = momentum.get("window")
+    if not window:
+        return None, corrections, f" Mixture momentum: no steps after the warm-up{fixed}."
+    rate = float(window["rate"])
+    where = f"over t = {window['t0']:.4g}..{window['t1']:.4g} s{fixed}"
+    if abs(rate) > MIXTURE_TOLERANCE:
+        return rate, corrections, (
+            f" WARNING: the mixture momentum drifts at {100 * rate:+.2f} % of the solids' "
+            f"buoyant weight {where} (> {100 * MIXTURE_TOLERANCE:.0f} %): the drive does not "
+            "balance the mixture weight; run in restart chunks to correct it (drive.py)."
+        )  # fmt: skip
+    return (
+        rate,
+        corrections,
+        (
+            f" Mixture momentum balanced: rate {100 * rate:+.2f} % of the solids' buoyant weight "
+            f"{where}."
+        ),
+    )
+
+
 def case_checks(
-    snaps: Sequence[Snapshot], interpolation: str = "cell", tolerance: float = 0.05
+    snaps: Sequence[Snapshot],
+    interpolation: str = "cell",
+    tolerance: float = 0.05,
+    momentum: Mapping[str, Any] | None = None,
 ) -> CaseChecks:
     times, slips, ratios = [], [], []
     for s in snaps:
@@ -88,4 +129,7 @@ def case_checks(
             f"{100 * drift:.1f} % over the snapshots); drag / buoyant weight - 1 at the last "
             f"snapshot = {100 * budget:+.2f} %: lengthen the warm-up"
         )
-    return CaseChecks(times, slips, ratios, steady, drift, budget, msg)
+    rate, corrections, sentence = mixture_message(momentum)
+    return CaseChecks(
+        times, slips, ratios, steady, drift, budget, msg + sentence, rate, corrections
+    )

@@ -397,11 +397,19 @@ def limits_by_froude(
         )
 
 
-def checks_figure(times, slip, ratio, tau_p: float, out_png: Path, *, title: str = "") -> Path:
-    """Mean slip and drag / buoyant weight against t / tau_p (the per-case checks)."""
+def checks_figure(
+    times, slip, ratio, tau_p: float, out_png: Path, *, title: str = "", momentum=None
+) -> Path:
+    """Mean slip and drag / buoyant weight against t / tau_p (the per-case checks) and, where
+    the run kept it, the mixture momentum in units of (solids' buoyant weight x tau_p): a
+    flat line is a balanced drive, a slope of 1 an imbalance as large as that weight."""
     t = np.asarray(times) / tau_p
+    series = bool(momentum and momentum.get("measured"))
     with plt.rc_context(STYLE):
-        fig, (a, b) = plt.subplots(2, 1, sharex=True, figsize=(5.0, 4.4))
+        fig, axes = plt.subplots(
+            3 if series else 2, 1, sharex=True, figsize=(5.0, 6.2 if series else 4.4)
+        )
+        a, b = axes[0], axes[1]
         a.plot(t, slip, "o-", ms=3)
         a.set_ylabel("mean slip $w_z$ [m/s]")
         import textwrap
@@ -410,7 +418,25 @@ def checks_figure(times, slip, ratio, tau_p: float, out_png: Path, *, title: str
         b.plot(t, ratio, "s-", ms=3, color="C3")
         b.axhline(1.0, color="k", lw=0.8, ls="--")
         b.set_ylabel("drag / buoyant weight")
-        b.set_xlabel(r"$t / \tau_p$")
+        axes[-1].set_xlabel(r"$t / \tau_p$")
         plotted = pd.DataFrame({"t_over_tau": t, "slip_z": slip, "drag_over_weight": ratio})
+        if series:
+            c = axes[2]
+            ts = np.asarray(momentum["t"]) / tau_p
+            c.plot(ts, np.asarray(momentum["p_over_weight"]) / tau_p, color="C2", lw=1.0)
+            for k, e in enumerate(momentum.get("corrections", [])):
+                c.axvline(e["time"] / tau_p, color="C1", lw=0.8, ls=":",
+                          label="drive corrected" if k == 0 else None)  # fmt: skip
+            window = momentum.get("window")
+            if window:
+                c.axvspan(window["t0"] / tau_p, window["t1"] / tau_p, color="0.9", zorder=0,
+                          label=f"rate {100 * window['rate']:+.2f} % of W")  # fmt: skip
+            c.set_ylabel(r"$\Delta P_{mix} / (W \tau_p)$")
+            c.legend(fontsize=7, loc="best")
+            series_table = pd.DataFrame(
+                {"t_over_tau": ts, "mixture_momentum_over_W_tau": np.asarray(
+                    momentum["p_over_weight"]) / tau_p}
+            )  # fmt: skip
+            plotted = pd.concat([plotted, series_table], ignore_index=True)
         _save(fig, out_png, plotted)
     return Path(out_png)

@@ -19,9 +19,11 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TextIO
 
+from . import drive
 from .readers import openfoam
 
 TIME_LINE = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
+MOMENTUM_LINE = re.compile(r"^\s*Linear momentum\s*=\s*\(([^)]*)\)")
 
 
 class SolverError(RuntimeError):
@@ -115,18 +117,44 @@ def prepare(template: Path, rundir: Path, log: TextIO, mesh: bool = True) -> dic
     return dict(meta)
 
 
-def _stream(cmd: Sequence[str], cwd: Path, log: TextIO, end_time: float, progress: TextIO) -> None:
+def _series_file(rundir: Path, start: float) -> Path:
+    """Where the cloud momentum of a run started at ``start`` goes: next to the gas
+    function object's output, in OpenFOAM's postProcessing/<name>/<start time>/ layout."""
+    d = rundir / "postProcessing" / openfoam.CLOUD_MOMENTUM / f"{start:.12g}"
+    d.mkdir(parents=True, exist_ok=True)
+    return d / "momentum.dat"
+
+
+def _stream(
+    cmd: Sequence[str],
+    cwd: Path,
+    log: TextIO,
+    end_time: float,
+    progress: TextIO,
+    series: Path | None = None,
+) -> None:
+    """Run ``cmd``, copying its output to ``log``, reporting progress, and (``series``)
+    keeping the cloud's per-step "Linear momentum" as rows ``t px py pz``."""
     log.write(f"$ {' '.join(cmd)}\n")
     log.flush()
     start = time.monotonic()
     t0: float | None = None
+    t: float | None = None
     last_report = 0.0
+    rows = open(series, "a", buffering=1) if series is not None else None
+    if rows is not None and rows.tell() == 0:
+        rows.write("# Time  cloud linear momentum (x y z) [kg m/s]\n")
     with subprocess.Popen(
         cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=foam_env(), text=True
     ) as proc:
         assert proc.stdout is not None
         for line in proc.stdout:
             log.write(line)
+            if rows is not None and t is not None:
+                mom = MOMENTUM_LINE.match(line)
+                if mom:
+                    rows.write(f"{t!r} {mom.group(1)}\n")
+                    continue
             m = TIME_LINE.match(line)
             if not m:
                 continue
@@ -144,6 +172,8 @@ def _stream(cmd: Sequence[str], cwd: Path, log: TextIO, end_time: float, progres
                 )
                 progress.flush()
         proc.wait()
+    if rows is not None:
+        rows.close()
     if proc.returncode != 0:
         raise SolverError(
             f"{cmd[0]} died in {cwd} (exit {proc.returncode}); the run directory is kept, "
@@ -178,6 +208,116 @@ def _run_cfdem(
     _stream(env_cmd, rundir, log, end_time, progress)
 
 
+def solids_weight(meta: dict[str, object]) -> float:
+    """N V_p (rho_p - rho_g) |g| of a case [N]: what the drag carries at steady state."""
+    from .physics import particle_volume
+
+    mat = meta["material"]
+    assert isinstance(mat, dict)
+    n = float(meta["n_particles"])  # type: ignore[arg-type]
+    vp = particle_volume(float(meta["d_p"]))  # type: ignore[arg-type]
+    return n * vp * (float(mat["rho_p"]) - float(mat["rho_g"])) * float(mat["gravity"])
+
+
+def mixture_rate(
+    rundir: Path, meta: dict[str, object] | None = None, warmup_fraction: float = 1.0
+) -> drive.Rate | None:
+    """The mixture-momentum rate (/ solids' buoyant weight) over the run's steady window:
+    after ``warmup_fraction`` of the warm-up (the whole of it for the report, the second
+    half of it for a correction) and after the latest drive correction."""
+    meta = meta if meta is not None else openfoam.case_metadata(rundir)
+    series = openfoam.momentum_series(rundir)
+    warm = warmup_fraction * float(meta.get("warmup_end", 0.0))  # type: ignore[arg-type]
+    t_from = max(warm, drive.last_correction(rundir))
+    return drive.momentum_rate(series.t, series.mixture[:, 2], solids_weight(meta), t_from)
+
+
+def momentum_summary(rundir: Path, points: int = 400) -> dict[str, object]:
+    """The mixture-momentum balance of a run for its report: the rate over the steady window
+    (/ solids' buoyant weight), the drive corrections, and the series (at most ``points``
+    samples) as (P(t) - P(t_0)) / W [s]."""
+    import numpy as np
+
+    rundir = Path(rundir)
+    meta = openfoam.case_metadata(rundir)
+    if meta.get("backend") == "cfdem":
+        return {"measured": False, "why": "cfdem: no per-step momentum series is kept"}
+    try:
+        series = openfoam.momentum_series(rundir)
+        rate = mixture_rate(rundir, meta)
+    except openfoam.FoamReadError as err:
+        return {"measured": False, "why": str(err)}
+    weight = solids_weight(meta)
+    pz = series.mixture[:, 2]
+    pick = np.unique(np.linspace(0, series.t.size - 1, min(points, series.t.size)).astype(int))
+    out: dict[str, object] = {
+        "measured": True,
+        "weight_N": weight,
+        "corrections": drive.read_log(rundir),
+        "t": series.t[pick].tolist(),
+        "p_over_weight": ((pz[pick] - pz[0]) / weight).tolist(),
+    }
+    out["window"] = rate.to_dict() if rate is not None else None
+    return out
+
+
+def correct_drive(rundir: Path, latest: float, log: TextIO) -> drive.Decision:
+    """At a restart from ``latest``: measure the mixture-momentum rate over the steady
+    window and, where ``drive.decide`` says so, shift the fixedJump in the p files the
+    solver restarts from (case and processor directories); recorded in the drive log."""
+    meta = openfoam.case_metadata(rundir)
+    designed = float(meta["pressure_jump"])  # type: ignore[arg-type]
+    dt = float(meta["dt"])  # type: ignore[arg-type]
+    jump = drive.jump_at(rundir, latest + dt, designed, dt)
+    try:
+        rate = mixture_rate(rundir, meta, warmup_fraction=0.5)
+    except openfoam.FoamReadError as err:
+        log.write(f"drive: kept ({err})\n")
+        return drive.Decision(None, jump, None, str(err))
+    mat = meta["material"]
+    assert isinstance(mat, dict)
+    lengths = [float(v) for v in meta["lengths"]]  # type: ignore[union-attr]
+    decision = drive.decide(
+        rate, jump, solids_weight(meta), float(mat["rho_g"]), lengths[0] * lengths[1]
+    )
+    log.write(f"drive at t = {latest:.6g} s: {decision.reason}\n")
+    if decision.changed:
+        drive.record(rundir, latest, decision)  # first: the files follow the log, below
+    # the p files the solver restarts from carry the jump the log says (also repairs a
+    # restart killed between the two writes)
+    target = drive.jump_at(rundir, latest + dt, designed, dt)
+    files = [d / "p" for d in _time_dirs_at(rundir, latest, dt)]
+    if decision.changed and not files:
+        raise SolverError(f"{rundir}: no p file at t = {latest:.6g} s to correct the drive")
+    for f in files:
+        if abs(openfoam.pressure_jump_in(f) - target) > 1e-9 * abs(target):
+            openfoam.set_pressure_jump(f, target)
+    log.flush()
+    return decision
+
+
+def _time_dirs_at(rundir: Path, t: float, dt: float) -> list[Path]:
+    """The time directories of ``t`` in the case and in every processor directory."""
+    found = []
+    for where in [rundir, *sorted(rundir.glob("processor*"))]:
+        for tt, d in openfoam.time_directories(where):
+            if abs(tt - t) <= 0.5 * dt and (d / "p").exists():
+                found.append(d)
+    return found
+
+
+def _stops(times: list[tuple[float, Path]], warm: float, end_time: float) -> list[float]:
+    """Where the solver stops on the way to ``end_time``: there, and first at the end of
+    the warm-up ``warm`` (when the run is before it), so that the drive is corrected before
+    the first snapshot. Nothing when the run is already at ``end_time``."""
+    latest = times[-1][0] if times else 0.0
+    if latest >= end_time * (1 - 1e-9):
+        return []
+    if 0 < warm and latest < warm * (1 - 1e-9) and warm < end_time * (1 - 1e-9):
+        return [warm, end_time]
+    return [end_time]
+
+
 def run_case(
     template: Path,
     rundir: Path,
@@ -189,7 +329,11 @@ def run_case(
     progress: TextIO = sys.stderr,
 ) -> dict[str, object]:
     """Run (or resume) the case to its end time, or to ``until`` (the end of one restart
-    chunk, a written snapshot time); returns a summary of the written times."""
+    chunk, a written snapshot time); returns a summary of the written times.
+
+    With the case's ``drive_correction`` (DPMFoam/MPPICFoam), every restart -- the chunk's
+    start and, inside it, the end of the warm-up -- first measures the mixture-momentum
+    drift and corrects the drive where it is steady and too large (``correct_drive``)."""
     template, rundir = Path(template), Path(rundir)
     log_path.parent.mkdir(parents=True, exist_ok=True)
     with open(log_path, "a") as log:
@@ -199,21 +343,30 @@ def run_case(
         app = str(meta["application"])
         full_end = float(meta["snapshot_times"][-1])  # type: ignore[index]
         end_time = full_end if until is None else min(float(until), full_end)
-        _set_end_time(foam / "system" / "controlDict", end_time)
-        times = openfoam.time_directories(foam)
-        if not times or times[-1][0] < end_time * (1 - 1e-9):
+        correct = not cfdem and bool(meta.get("drive_correction", False))
+        warm = float(meta.get("warmup_end", 0.0))  # type: ignore[arg-type]
+        for stop in _stops(openfoam.time_directories(foam), warm if correct else 0.0, end_time):
+            # the time the solver restarts from: a decomposed run's own, else the case's
+            procs = rundir / "processor0"
+            where = procs if tasks > 1 and not cfdem and procs.is_dir() else foam
+            latest = openfoam.time_directories(where)[-1][0]
+            if correct and latest > 0:
+                correct_drive(rundir, latest, log)
+            _set_end_time(foam / "system" / "controlDict", stop)
             if cfdem:
                 _run_cfdem(rundir, log, end_time, tasks, mpi, progress)
-            elif tasks > 1:
+                continue
+            series = _series_file(rundir, latest)
+            if tasks > 1:
                 if not (rundir / "processor0").is_dir():  # else resume the decomposed run
                     _run(["decomposePar"], rundir, log)
                 launcher = [mpi, "-np", str(tasks)]
                 if mpi.endswith("mpirun"):
                     launcher[1:1] = ["--allow-run-as-root", "--oversubscribe"]
-                _stream([*launcher, app, "-parallel"], rundir, log, end_time, progress)
+                _stream([*launcher, app, "-parallel"], rundir, log, end_time, progress, series)
                 _run(["reconstructPar", "-newTimes"], rundir, log)
             else:
-                _stream([app], rundir, log, end_time, progress)
+                _stream([app], rundir, log, end_time, progress, series)
         written = [t for t, _ in openfoam.time_directories(foam)]
     dt = float(meta["dt"])  # type: ignore[arg-type]
     missing = [

@@ -90,7 +90,12 @@ def finish_run(chunks: Sequence[Path], out: Path) -> None:
     last = parts[-1]
     if not last.get("complete", True):
         raise RuntimeError(f"{chunks[-1]}: the last chunk did not reach the end time")
-    atomic.write_json(out, {**last, "chunks": len(parts)})
+    from . import runner
+
+    summary = {**last, "chunks": len(parts)}
+    if "rundir" in last:
+        summary["mixture_momentum"] = runner.momentum_summary(Path(str(last["rundir"])))
+    atomic.write_json(out, summary)
 
 
 def convert(rundir: Path, index: int, out: Path, scene: str) -> Path:
@@ -308,22 +313,33 @@ def picture(path: Path, out: Path, cfg: Mapping[str, Any], name: str) -> Path:
 
 
 def check_case(
-    paths: Sequence[Path], cfg: Mapping[str, Any], name: str, out_json: Path, out_png: Path
+    paths: Sequence[Path],
+    cfg: Mapping[str, Any],
+    name: str,
+    out_json: Path,
+    out_png: Path,
+    run_summary: Path | None = None,
 ) -> dict[str, Any]:
-    """Steady state and momentum budget of one case, from its snapshots."""
+    """Steady state and momentum budget of one case, from its snapshots and (``run_summary``,
+    the run's simulate/<case>.json) the solver's mixture-momentum series."""
     from . import checks
 
     case = config.case_by_name(cfg, name)
     snaps = [snapshot.read(p) for p in paths]
-    result = checks.case_checks(snaps, cfg["solver"]["interpolation"]).to_dict()
-    result["case"] = name
-    atomic.write_json(out_json, result)
+    momentum = None
+    if run_summary is not None:
+        momentum = json.loads(Path(run_summary).read_text()).get("mixture_momentum")
+    result = checks.case_checks(snaps, cfg["solver"]["interpolation"], momentum=momentum)
+    out = result.to_dict()
+    out["case"] = name
+    atomic.write_json(out_json, out)
     plotting.checks_figure(
-        result["times"],
-        result["slip_z"],
-        result["drag_over_weight"],
+        out["times"],
+        out["slip_z"],
+        out["drag_over_weight"],
         case.tau_p,
         out_png,
-        title=f"{name}: {result['message'][:60]}",
+        title=f"{name}: {out['message'][:60]}",
+        momentum=momentum,
     )
-    return result
+    return out

@@ -142,6 +142,20 @@ def _control_dict(
                 "writeInterval": 1,
                 "log": False,
             },
+            # the gas momentum / rho_g every step: with the cloud's "Linear momentum" log line
+            # the mixture momentum whose rate the drive correction cancels (drive.py)
+            "gasMomentum": {
+                "type": "volFieldValue",
+                "libs": '("libfieldFunctionObjects.so")',
+                "fields": ["U.air"],
+                "operation": "weightedVolIntegrate",
+                "weightField": "alpha.air",
+                "regionType": "all",
+                "writeFields": False,
+                "writeControl": "timeStep",
+                "writeInterval": 1,
+                "log": False,
+            },
         },
     }
 
@@ -383,6 +397,8 @@ def write_case(
         "plan": list(plan.reasons),
         "material": {k: getattr(m, k) for k in m.__dataclass_fields__},
         "interpolation": cfg["solver"]["interpolation"],
+        "warmup_end": plan.warmup_intervals * plan.steps_per_snapshot * plan.dt,
+        "drive_correction": bool(cfg["solver"]["drive_correction"]),
     }
     (d / "coarsedrag.json").write_text(json.dumps(meta, indent=2))
     return d

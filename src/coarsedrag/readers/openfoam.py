@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .. import drive
 from ..snapshot import Snapshot
 
 CLOUD = "kinematicCloud"
@@ -130,7 +131,9 @@ def ascii_copy(case: Path, time_name: str, work: Path) -> Path:
         case / "constant", work / "constant", ignore=shutil.ignore_patterns(f"{CLOUD}Positions")
     )
     shutil.copytree(case / time_name, work / time_name)
-    shutil.copy2(case / "coarsedrag.json", work / "coarsedrag.json")
+    for name in ("coarsedrag.json", drive.DRIVE_LOG):
+        if (case / name).exists():
+            shutil.copy2(case / name, work / name)
     r = subprocess.run(
         ["foamFormatConvert", "-case", str(work), "-constant", "-time", time_name],
         capture_output=True, text=True, env=foam_env(),
@@ -259,6 +262,100 @@ def read_cloud(time_dir: Path, cloud: str = CLOUD) -> CloudData:
         ids += field("origProcId", 1).reshape(n).astype(np.int64) << 32
     d = field("d", 1).reshape(n)
     return CloudData(x=x, v=v, ids=ids, d=d)
+
+
+_JUMP = re.compile(rb"(zmin\s*\{[^}]*?jump\s+uniform\s+)([-+0-9.eE]+)(\s*;)", re.S)
+
+
+def _jump_match(p_file: Path) -> tuple[bytes, re.Match[bytes]]:
+    raw = Path(p_file).read_bytes()
+    m = _JUMP.search(raw, max(raw.rfind(b"boundaryField"), 0))
+    if m is None:
+        raise FoamReadError(f"{p_file}: no zmin fixedJump entry")
+    return raw, m
+
+
+def pressure_jump_in(p_file: Path) -> float:
+    """The zmin fixedJump written in a ``p`` file (ascii or binary)."""
+    return float(_jump_match(p_file)[1].group(2))
+
+
+def set_pressure_jump(p_file: Path, jump: float) -> None:
+    """Rewrite the zmin fixedJump of a written ``p`` (ascii or binary: the boundary entries
+    before the value list are text in both), atomically."""
+    from .. import atomic
+
+    p_file = Path(p_file)
+    raw, m = _jump_match(p_file)
+    with atomic.output(p_file) as tmp:
+        tmp.write_bytes(raw[: m.start(2)] + repr(float(jump)).encode() + raw[m.end(2) :])
+
+
+GAS_MOMENTUM = "gasMomentum"  # function object: weightedVolIntegrate(U.air) by alpha.air
+CLOUD_MOMENTUM = "cloudMomentum"  # the cloud's "Linear momentum" lines, kept by the runner
+
+
+@dataclass
+class MomentumSeries:
+    """Per-step momentum of the box [kg m/s]: gas (rho_g sum alpha u V) and particles."""
+
+    t: NDArray[np.float64]
+    gas: NDArray[np.float64]  # (n, 3)
+    particles: NDArray[np.float64]  # (n, 3)
+
+    @property
+    def mixture(self) -> NDArray[np.float64]:
+        return self.gas + self.particles
+
+
+def _series_rows(root: Path, pattern: str) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(t, values) from ``root/<start time>/<pattern>`` files in the order they were written
+    (start time, then file age). A restart from t0 supersedes every row at t >= t0 (a killed
+    run wrote some of those before dying), so each time appears once."""
+    files = []
+    for d in root.glob("*"):
+        try:
+            start = float(d.name)
+        except ValueError:
+            continue
+        files += [(start, f.stat().st_mtime, f) for f in d.glob(pattern)]
+    t_all: list[float] = []
+    v_all: list[list[float]] = []
+    for _, _, f in sorted(files, key=lambda e: (e[0], e[1])):
+        for line in f.read_text().splitlines():
+            if not line.strip() or line.lstrip().startswith("#"):
+                continue
+            parts = line.replace("(", " ").replace(")", " ").split()
+            try:
+                t, vals = float(parts[0]), [float(v) for v in parts[1:4]]
+            except (ValueError, IndexError):
+                raise FoamReadError(f"{f}: cannot read the row {line[:80]!r}") from None
+            if len(vals) != 3:
+                raise FoamReadError(f"{f}: the row {line[:80]!r} has no vector")
+            while t_all and t_all[-1] >= t * (1 - 1e-12):
+                t_all.pop()
+                v_all.pop()
+            t_all.append(t)
+            v_all.append(vals)
+    return np.asarray(t_all), np.asarray(v_all, dtype=float).reshape(-1, 3)
+
+
+def momentum_series(case: Path) -> MomentumSeries:
+    """The per-step gas and particle momentum of a DPMFoam/MPPICFoam run, from the gas
+    function object and the cloud's own log lines, on the steps both have."""
+    case = Path(case)
+    rho_g = float(case_metadata(case)["material"]["rho_g"])  # type: ignore[index]
+    tg, g = _series_rows(case / "postProcessing" / GAS_MOMENTUM, "*.dat")
+    tp, pp = _series_rows(case / "postProcessing" / CLOUD_MOMENTUM, "*.dat")
+    if tg.size == 0 or tp.size == 0:
+        raise FoamReadError(
+            f"{case}/postProcessing: no {GAS_MOMENTUM} or {CLOUD_MOMENTUM} series (a run from "
+            "an older coarsedrag, or one that never stepped)"
+        )
+    kg = np.round(tg, 12)
+    kp = np.round(tp, 12)
+    common, ig, ip = np.intersect1d(kg, kp, return_indices=True)
+    return MomentumSeries(t=tg[ig], gas=rho_g * g[ig], particles=pp[ip])
 
 
 def snapshot_constants(meta: dict[str, object]) -> dict[str, object]:
@@ -395,7 +492,8 @@ def read_snapshot(
     rho_g = float(mat["rho_g"])
     # remove the ramp: across the box p rises by -jump from zmax to zmin, i.e. slope jump/Lz
     z = (np.arange(shape[2]) + 0.5) * spacing[2]
-    slope = float(meta["pressure_jump"]) / lengths[2]  # type: ignore[arg-type]
+    jump = drive.jump_at(case, float(tdir.name), float(meta["pressure_jump"]), dt)  # type: ignore[arg-type]
+    slope = jump / lengths[2]
     p_per = (p_kin - slope * z[None, None, :]) * rho_g
     p_per -= p_per.mean()
     order = np.argsort(cloud.ids, kind="stable")
