@@ -39,7 +39,8 @@ def test_case_checks_warn_when_not_steady():
 
 
 def test_the_mixture_momentum_sentence_balanced_drifting_and_unmeasured(tmp_path):
-    window = {"t0": 0.01, "t1": 0.02, "rate": 0.003, "steps": 40}
+    window = {"t0": 0.01, "t1": 0.02, "rate": 0.003, "steps": 40, "steady": True,
+              "first_half": 0.003, "second_half": 0.003}  # fmt: skip
     balanced = {"measured": True, "window": window, "corrections": [{"time": 0.01}],
                 "t": [0.01, 0.015, 0.02], "p_over_weight": [0.0, 1.5e-5, 3e-5]}  # fmt: skip
     rate, n, text = checks.mixture_message(balanced)
@@ -47,6 +48,10 @@ def test_the_mixture_momentum_sentence_balanced_drifting_and_unmeasured(tmp_path
     drifting = {**balanced, "window": {**window, "rate": -0.04}, "corrections": []}
     rate, n, text = checks.mixture_message(drifting)
     assert n == 0 and "WARNING" in text and "-4.00 %" in text
+    short = {**balanced, "window": {**window, "rate": -0.19, "steps": 3}}
+    assert "too few to judge" in checks.mixture_message(short)[2]
+    bending = {**balanced, "window": {**window, "rate": 0.02, "first_half": 0.04, "steady": False}}
+    assert "rate changes within" in checks.mixture_message(bending)[2]
     assert checks.mixture_message(None)[0] is None
     assert "cfdem" in checks.mixture_message({"measured": False, "why": "cfdem: none"})[2]
     s = random_snapshot(seed=4)

@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from . import filtering, physics
+from . import drive, filtering, physics
 from .snapshot import Snapshot
 
 
@@ -86,6 +86,17 @@ def mixture_message(momentum: Mapping[str, Any] | None) -> tuple[float | None, i
         return None, corrections, f" Mixture momentum: no steps after the warm-up{fixed}."
     rate = float(window["rate"])
     where = f"over t = {window['t0']:.4g}..{window['t1']:.4g} s{fixed}"
+    if int(window.get("steps", 0)) < drive.MIN_STEPS:
+        return rate, corrections, (
+            f" Mixture momentum: {window.get('steps', 0)} steps after the warm-up, too few to "
+            f"judge its balance (fitted {100 * rate:+.2f} % of the solids' buoyant weight)."
+        )  # fmt: skip
+    if not window.get("steady", True):
+        return rate, corrections, (
+            f" WARNING: the mixture momentum rate changes within the snapshot window (halves "
+            f"{100 * window['first_half']:+.2f} / {100 * window['second_half']:+.2f} % of the "
+            f"solids' buoyant weight {where}): not balanced at a steady rate."
+        )  # fmt: skip
     if abs(rate) > MIXTURE_TOLERANCE:
         return rate, corrections, (
             f" WARNING: the mixture momentum drifts at {100 * rate:+.2f} % of the solids' "

@@ -105,7 +105,10 @@ def _finish_limits(fig, ax, title: str, rows: list, out_png: Path) -> pd.DataFra
     ax.set_xlabel(PHI_LABEL)
     ax.set_ylabel(r"$\Delta_f \to \infty$ correction")
     ax.set_title(title, fontsize=9)
-    ax.legend(loc="best")
+    if ax.get_legend_handles_labels()[0]:  # none where no bin has enough data (extremes)
+        ax.legend(loc="best")
+    else:
+        ax.text(0.5, 0.5, "no bin with enough data", ha="center", transform=ax.transAxes)
     return _save(fig, out_png, pd.concat(rows) if rows else pd.DataFrame())
 
 
