@@ -42,7 +42,8 @@ def test_the_mixture_momentum_sentence_balanced_drifting_and_unmeasured(tmp_path
     window = {"t0": 0.01, "t1": 0.02, "rate": 0.003, "steps": 40, "steady": True,
               "first_half": 0.003, "second_half": 0.003}  # fmt: skip
     balanced = {"measured": True, "window": window, "corrections": [{"time": 0.01}],
-                "t": [0.01, 0.015, 0.02], "p_over_weight": [0.0, 1.5e-5, 3e-5]}  # fmt: skip
+                "t": [0.01, 0.015, 0.02], "p_over_weight": [0.0, 1.5e-5, 3e-5],
+                "slip_z": [0.2, 0.21, 0.2]}  # fmt: skip
     rate, n, text = checks.mixture_message(balanced)
     assert rate == 0.003 and n == 1 and "balanced" in text and "1 drive correction" in text
     drifting = {**balanced, "window": {**window, "rate": -0.04}, "corrections": []}

@@ -124,6 +124,10 @@ def test_dpmfoam_runs_and_converts(tmp_path, smoke):
     np.testing.assert_allclose(
         series.particles[k], particles, rtol=1e-6, atol=1e-6 * abs(particles[2])
     )
+    # the run's summary for the report: its per-step slip is the snapshot's mean slip
+    report = runner.momentum_summary(tmp_path / "run")
+    j = int(np.argmin(abs(np.asarray(report["t"]) - snap.time)))
+    assert report["slip_z"][j] == pytest.approx(snap.mean_slip()[2], rel=1e-5)
     # rerunning a finished run does nothing and loses nothing
     again = runner.run_case(tmpl, tmp_path / "run", tmp_path / "log.txt")
     assert again["written"] == summary["written"]
@@ -168,6 +172,12 @@ def test_mppic_variant_runs_from_the_same_generator(tmp_path, smoke):
     assert snap.backend == "MPPICFoam"
     assert snap.n_particles == case.n_particles
     assert snap.u_g[..., 2].mean() > 0  # driven by the same pressure jump
+    # the same momentum series (MPPICFoam's cloud prints the same lines), ready for the
+    # drive correction that parcels need most (solver-notes: 7 % drift)
+    series = openfoam.momentum_series(tmp_path / "run")
+    assert series.t.size == p.snapshot_steps[-1]
+    mass = physics.particle_mass(snap.d_p, snap.rho_p)
+    assert series.particles[-1, 2] == pytest.approx(mass * snap.v[:, 2].sum(), rel=1e-6)
 
 
 def test_a_graded_mesh_is_refused_by_name(tmp_path, smoke):

@@ -413,7 +413,13 @@ def checks_figure(
             3 if series else 2, 1, sharex=True, figsize=(5.0, 6.2 if series else 4.4)
         )
         a, b = axes[0], axes[1]
-        a.plot(t, slip, "o-", ms=3)
+        if series and "slip_z" in momentum:
+            a.plot(np.asarray(momentum["t"]) / tau_p, momentum["slip_z"], color="C0", lw=0.6,
+                   alpha=0.6, label="every step")  # fmt: skip
+            a.plot(t, slip, "o", ms=3, color="C0", label="snapshots")
+            a.legend(fontsize=7, loc="best")
+        else:
+            a.plot(t, slip, "o-", ms=3)
         a.set_ylabel("mean slip $w_z$ [m/s]")
         import textwrap
 

@@ -247,15 +247,28 @@ def momentum_summary(rundir: Path, points: int = 400) -> dict[str, object]:
         rate = mixture_rate(rundir, meta)
     except openfoam.FoamReadError as err:
         return {"measured": False, "why": str(err)}
+    from .physics import particle_mass, particle_volume
+
     weight = solids_weight(meta)
     pz = series.mixture[:, 2]
     pick = np.unique(np.linspace(0, series.t.size - 1, min(points, series.t.size)).astype(int))
+    # the domain-mean slip every step: gas averaged with its volume fraction, minus the mean
+    # particle velocity (the snapshot's mean_slip, between the snapshots too)
+    mat = meta["material"]
+    assert isinstance(mat, dict)
+    n = float(meta["n_particles"])  # type: ignore[arg-type]
+    d_p = float(meta["d_p"])  # type: ignore[arg-type]
+    box = float(np.prod([float(v) for v in meta["lengths"]]))  # type: ignore[union-attr]
+    gas_volume = box - n * particle_volume(d_p)
+    u_gas = series.gas[:, 2] / (float(mat["rho_g"]) * gas_volume)
+    v_particles = series.particles[:, 2] / (n * particle_mass(d_p, float(mat["rho_p"])))
     out: dict[str, object] = {
         "measured": True,
         "weight_N": weight,
         "corrections": drive.read_log(rundir),
         "t": series.t[pick].tolist(),
         "p_over_weight": ((pz[pick] - pz[0]) / weight).tolist(),
+        "slip_z": (u_gas - v_particles)[pick].tolist(),
     }
     out["window"] = rate.to_dict() if rate is not None else None
     return out
