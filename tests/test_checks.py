@@ -45,7 +45,8 @@ def test_the_mixture_momentum_sentence_balanced_drifting_and_unmeasured(tmp_path
                 "t": [0.01, 0.015, 0.02], "p_over_weight": [0.0, 1.5e-5, 3e-5],
                 "slip_z": [0.2, 0.21, 0.2]}  # fmt: skip
     rate, n, text = checks.mixture_message(balanced)
-    assert rate == 0.003 and n == 1 and "balanced" in text and "1 drive correction" in text
+    assert rate == 0.003 and n == 1 and "balanced" in text
+    assert "1 drive correction(s) at restarts" in text
     drifting = {**balanced, "window": {**window, "rate": -0.04}, "corrections": []}
     rate, n, text = checks.mixture_message(drifting)
     assert n == 0 and "WARNING" in text and "-4.00 %" in text

@@ -13,7 +13,8 @@
 * **Mixture momentum.** Where the solver kept the per-step series (DPMFoam/MPPICFoam, see
   ``drive.py``), the rate of the box's total momentum over the steady window -- zero when
   the drive balances the mixture weight -- in units of the same weight, and the drive
-  corrections made between restart chunks. More than ``MIXTURE_TOLERANCE``: a warning.
+  corrections made at restarts (chunks, the end of the warm-up). More than
+  ``MIXTURE_TOLERANCE``: a warning.
 """
 
 from __future__ import annotations
@@ -80,7 +81,7 @@ def mixture_message(momentum: Mapping[str, Any] | None) -> tuple[float | None, i
         why = (momentum or {}).get("why", "no run summary")
         return None, 0, f" Mixture momentum not measured ({why})."
     corrections = len(momentum.get("corrections", []))
-    fixed = f"; {corrections} drive correction(s) between restart chunks" if corrections else ""
+    fixed = f"; {corrections} drive correction(s) at restarts (drive.py)" if corrections else ""
     window = momentum.get("window")
     if not window:
         return None, corrections, f" Mixture momentum: no steps after the warm-up{fixed}."

@@ -339,7 +339,7 @@ def check_case(
         out["drag_over_weight"],
         case.tau_p,
         out_png,
-        title=f"{name}: {out['message'][:60]}",
+        title=f"{name}: {out['message'].split(';')[0][:120]}",
         momentum=momentum,
     )
     return out
