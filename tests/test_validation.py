@@ -149,3 +149,69 @@ def test_homogeneous_suspension_slip_and_momentum_budget(tmp_path):
 
 
 # The corners of the parameter space run through the whole chain in tests/test_extremes.py.
+
+
+def _wen_yu_slip(case, phi: float) -> float:
+    """The slip at which DPMFoam's drag (model B) carries one particle's buoyant weight."""
+    from scipy.optimize import brentq
+
+    m = case.material
+    weight = physics.particle_volume(case.d_p) * (m.rho_p - m.rho_g) * m.gravity
+    return brentq(
+        lambda w: physics.wen_yu_beta_openfoam(phi, w, case.d_p, m.rho_g, m.mu_g) * w - weight,
+        1e-6,
+        5.0,
+    )
+
+
+@pytest.mark.parametrize("cell_dp", [6, 3])
+def test_homogeneous_suspension_initial_slip_is_wen_yu_at_its_phi(tmp_path, cell_dp):
+    """2640 particles at <phi> = 0.1 in a 24^3 d_p box, DPMFoam with the collisions switched
+    off (a random suspension barely collides in its first half tau_p; it isolates the drag
+    law and the drive, and makes the run take seconds instead of the ~20 min the collision
+    search costs on coarse cells). Snapshots at 0.25 and 0.5 tau_p.
+
+    On cells of 6 d_p (~41 particles each) the particles see the mean voidage: the
+    particle-weighted cell phi stays within 2 % of <phi>, and the initial slip -- both the
+    one the particles see and the domain-mean one -- is Wen & Yu's at <phi> (seen 0.04 % and
+    1 %). On cells of 3 d_p (~5 each) the particles gather into cells within half a tau_p
+    (weighted phi 0.11 -> 0.12): the slip they see falls 2 -> 5 % below Wen & Yu at <phi> and
+    the domain-mean slip rises 11 -> 25 % above (the self-induced velocity of fine grids, see
+    the test above)."""
+    import re
+
+    from coarsedrag import checks, filtering, packing
+
+    cfg = config.load("smoke")
+    cfg["solver"]["tasks"] = 1
+    cfg["domain"] = {"size_dp": [24, 24, 24], "cell_dp": cell_dp}
+    cfg["schedule"] = {"warmup_tau": 0.0, "snapshot_every_tau": 0.25, "snapshots": 2}
+    cfg = config.validate(cfg)
+    case = config.cases(cfg)[0]
+    assert case.n_particles == 2640
+    p = plan.plan_case(case, cfg)
+    x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=1)
+    tmpl = dpmfoam.write_case(case, cfg, p, tmp_path / "tmpl", x)
+    props = tmpl / "constant" / "kinematicCloudProperties"
+    text, n = re.subn(r"collisionModel\s+pairCollision;", "collisionModel none;", props.read_text())
+    assert n == 1
+    props.write_text(text)
+    runner.run_case(tmpl, tmp_path / "run", tmp_path / "log.txt")
+    expected = _wen_yu_slip(case, case.phi)
+    snaps = [openfoam.read_snapshot(tmp_path / "run", t) for t in p.snapshot_times]
+    seen, domain, weighted = [], [], []
+    for s in snaps:
+        seen.append((filtering.interpolate(s.u_g, s.x, s.spacing, "cell") - s.v)[:, 2].mean())
+        domain.append(s.mean_slip()[2])
+        weighted.append(filtering.interpolate(s.phi, s.x, s.spacing, "cell").mean())
+    # relaxed: the drag carries the buoyant weight already at 0.25 tau_p
+    ratios = checks.case_checks(snaps, "cell").drag_over_weight
+    np.testing.assert_allclose(ratios, 1.0, atol=0.01)
+    if cell_dp == 6:
+        np.testing.assert_allclose(weighted, case.phi, rtol=0.02)
+        np.testing.assert_allclose(seen, expected, rtol=0.01)
+        np.testing.assert_allclose(domain, expected, rtol=0.05)
+    else:
+        assert weighted[0] > 1.05 * case.phi and weighted[1] > weighted[0]
+        assert seen[1] < seen[0] < expected and seen[1] < 0.97 * expected
+        assert domain[1] > domain[0] > 1.05 * expected
