@@ -97,7 +97,7 @@ def test_series_rows_keep_each_time_once_across_restarts(tmp_path):
 
 @needs_openfoam
 @pytest.mark.solver
-def test_a_wrong_drive_is_corrected_between_restart_chunks(tmp_path):
+def test_a_wrong_drive_is_corrected_between_restart_chunks(tmp_path, capsys):
     """The smoke case set up with a drive 5 % too strong (as if from a wrong mixture
     density), run in 5 restart chunks of 0.1 tau_p on 2 ranks: the mixture momentum rises
     at ~5 % of the solids' buoyant weight; the restart at the end of the warm-up sees that
@@ -146,3 +146,11 @@ def test_a_wrong_drive_is_corrected_between_restart_chunks(tmp_path):
     assert abs(trend) < 0.4 * abs(corrections[-1]["new_jump"] - meta["pressure_jump"]) * snap.rho_g
     # every restart said what it did with the drive, and why
     assert log.read_text().count("drive at t = ") == 4
+    # and the command line shows the balance of a run, running or finished
+    from coarsedrag import cli
+
+    assert cli.main(["balance", str(run)]) == 0
+    out = capsys.readouterr().out
+    assert "drive corrected at t = " in out and "% of the solids' buoyant weight" in out
+    assert cli.main(["balance", str(tmp_path / "tmpl")]) == 2  # never run: said so
+    assert "no gasMomentum or cloudMomentum series" in capsys.readouterr().err

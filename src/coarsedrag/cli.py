@@ -1,4 +1,5 @@
-"""Command line: ``coarsedrag inspect SNAPSHOT.h5`` and ``coarsedrag filter SNAPSHOT.h5 ...``."""
+"""Command line: ``coarsedrag inspect SNAPSHOT.h5``, ``coarsedrag filter SNAPSHOT.h5 ...``,
+``coarsedrag cost SCENE`` and ``coarsedrag balance RUNDIR``."""
 
 from __future__ import annotations
 
@@ -113,6 +114,40 @@ def _cost(args: argparse.Namespace) -> int:
     return 0
 
 
+def _balance(args: argparse.Namespace) -> int:
+    from . import runner
+
+    for rundir in args.rundirs:
+        m = runner.momentum_summary(rundir)
+        if not m["measured"]:
+            raise ValueError(f"{rundir}: {m['why']}")
+        t, slip = m["t"], m["slip_z"]
+        assert isinstance(t, list) and isinstance(slip, list)
+        print(f"{rundir}: {len(t)} samples of the per-step series, up to t = {t[-1]:.6g} s")
+        print(f"  domain-mean slip at t = {t[-1]:.6g} s: {slip[-1]:.5g} m/s")
+        window = m["window"]
+        if isinstance(window, dict):
+            state = "steady" if window["steady"] else "NOT steady"
+            print(
+                f"  mixture momentum rate {100 * window['rate']:+.3f} % of the solids' buoyant "
+                f"weight over t = {window['t0']:.6g}..{window['t1']:.6g} s ({window['steps']} "
+                f"steps; halves {100 * window['first_half']:+.3f} / "
+                f"{100 * window['second_half']:+.3f} %; {state})"
+            )
+        else:
+            print("  mixture momentum: no steps after the warm-up yet")
+        corrections = m["corrections"]
+        assert isinstance(corrections, list)
+        for e in corrections:
+            print(
+                f"  drive corrected at t = {e['time']:.6g} s: fixedJump {e['old_jump']:.8g} -> "
+                f"{e['new_jump']:.8g} (rate was {100 * e['rate_over_weight']:+.3f} %)"
+            )
+        if not corrections:
+            print("  drive never corrected")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="coarsedrag", description=__doc__)
     sub = ap.add_subparsers(dest="command", required=True)
@@ -144,6 +179,12 @@ def main(argv: list[str] | None = None) -> int:
     c.add_argument("scene", help="scene name (config/scenes/<name>.yaml) or a config file")
     c.add_argument("--tasks", type=int, default=None, help="MPI ranks per case (override)")
     c.set_defaults(func=_cost)
+    b = sub.add_parser(
+        "balance",
+        help="a DPMFoam/MPPICFoam run's mixture-momentum balance, slip and drive corrections",
+    )
+    b.add_argument("rundirs", nargs="+", type=Path, help="results/<scene>/runs/<case>")
+    b.set_defaults(func=_balance)
     args = ap.parse_args(argv)
     try:
         return int(args.func(args))
