@@ -132,13 +132,15 @@ def _stream(
     end_time: float,
     progress: TextIO,
     series: Path | None = None,
+    since: tuple[float, float] | None = None,
 ) -> None:
     """Run ``cmd``, copying its output to ``log``, reporting progress, and (``series``)
-    keeping the cloud's per-step "Linear momentum" as rows ``t px py pz``."""
+    keeping the cloud's per-step "Linear momentum" as rows ``t px py pz``. ``since``
+    (simulated time, monotonic clock) is where the ETA counts from when one chunk runs in
+    several legs (the warm-up stop); else from this command's first step."""
     log.write(f"$ {' '.join(cmd)}\n")
     log.flush()
-    start = time.monotonic()
-    t0: float | None = None
+    t0, start = since if since is not None else (None, time.monotonic())
     t: float | None = None
     last_report = 0.0
     rows = open(series, "a", buffering=1) if series is not None else None
@@ -356,6 +358,7 @@ def run_case(
         app = str(meta["application"])
         full_end = float(meta["snapshot_times"][-1])  # type: ignore[index]
         end_time = full_end if until is None else min(float(until), full_end)
+        since = (openfoam.time_directories(foam)[-1][0], time.monotonic())
         correct = not cfdem and bool(meta.get("drive_correction", False))
         warm = float(meta.get("warmup_end", 0.0))  # type: ignore[arg-type]
         for stop in _stops(openfoam.time_directories(foam), warm if correct else 0.0, end_time):
@@ -376,10 +379,11 @@ def run_case(
                 launcher = [mpi, "-np", str(tasks)]
                 if mpi.endswith("mpirun"):
                     launcher[1:1] = ["--allow-run-as-root", "--oversubscribe"]
-                _stream([*launcher, app, "-parallel"], rundir, log, end_time, progress, series)
+                _stream([*launcher, app, "-parallel"], rundir, log, end_time, progress, series,
+                        since)  # fmt: skip
                 _run(["reconstructPar", "-newTimes"], rundir, log)
             else:
-                _stream([app], rundir, log, end_time, progress, series)
+                _stream([app], rundir, log, end_time, progress, series, since)
         written = [t for t, _ in openfoam.time_directories(foam)]
     dt = float(meta["dt"])  # type: ignore[arg-type]
     missing = [
