@@ -154,3 +154,40 @@ def test_a_wrong_drive_is_corrected_between_restart_chunks(tmp_path, capsys):
     assert "drive corrected at t = " in out and "% of the solids' buoyant weight" in out
     assert cli.main(["balance", str(tmp_path / "tmpl")]) == 2  # never run: said so
     assert "no gasMomentum or cloudMomentum series" in capsys.readouterr().err
+
+
+P_FILE = """FoamFile { version 2.0; format ascii; class volScalarField; object p; }
+dimensions [0 2 -2 0 0 0 0];
+internalField uniform 0;
+boundaryField
+{
+    zmin { type fixedJump; patchType cyclic; jump uniform -2.0; value uniform 0; }
+    zmax { type fixedJump; patchType cyclic; value uniform 0; }
+}
+"""
+
+
+def test_a_restart_killed_between_the_log_and_the_p_files_is_repaired(tmp_path):
+    """The log says the jump became -1.9 at t = 0.01, the p files still say -2.0 (a kill
+    between the two writes): the next restart makes the files follow the log, case and
+    processor directories alike, and leaves an untouched run untouched."""
+    meta = {"pressure_jump": -2.0, "dt": 1e-4, "warmup_end": 0.005, "n_particles": 660,
+            "d_p": 7.5e-5, "lengths": [9e-4, 9e-4, 1.8e-3],
+            "material": {"rho_p": 1500.0, "rho_g": 1.3, "gravity": 9.81}}  # fmt: skip
+    (tmp_path / "coarsedrag.json").write_text(json.dumps(meta))
+    files = [tmp_path / "0.01" / "p", tmp_path / "processor0" / "0.01" / "p"]
+    for f in files:
+        f.parent.mkdir(parents=True)
+        f.write_text(P_FILE)
+    log = tmp_path / "log.txt"
+    with open(log, "w") as fh:  # no series here: nothing to measure, and no log yet
+        assert not runner.correct_drive(tmp_path, 0.01, fh).changed
+    assert all(openfoam.pressure_jump_in(f) == -2.0 for f in files)
+    t = np.linspace(0.005, 0.01, 50)
+    r = drive.momentum_rate(t, 0.05 * W * t, W)
+    drive.record(tmp_path, 0.01, drive.Decision(r, -2.0, -1.9, "test"))
+    with open(log, "a") as fh:
+        assert not runner.correct_drive(tmp_path, 0.01, fh).changed
+    assert all(openfoam.pressure_jump_in(f) == -1.9 for f in files)
+    assert "set to the logged fixedJump" in log.read_text()
+    assert "boundaryField" in files[0].read_text() and "zmax" in files[0].read_text()

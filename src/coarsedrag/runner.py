@@ -279,7 +279,9 @@ def momentum_summary(rundir: Path, points: int = 400) -> dict[str, object]:
 def correct_drive(rundir: Path, latest: float, log: TextIO) -> drive.Decision:
     """At a restart from ``latest``: measure the mixture-momentum rate over the steady
     window and, where ``drive.decide`` says so, shift the fixedJump in the p files the
-    solver restarts from (case and processor directories); recorded in the drive log."""
+    solver restarts from (case and processor directories); recorded in the drive log
+    first, and the files made to follow the log at every restart (which also repairs a
+    restart killed between the two writes)."""
     meta = openfoam.case_metadata(rundir)
     designed = float(meta["pressure_jump"])  # type: ignore[arg-type]
     dt = float(meta["dt"])  # type: ignore[arg-type]
@@ -287,19 +289,16 @@ def correct_drive(rundir: Path, latest: float, log: TextIO) -> drive.Decision:
     try:
         rate = mixture_rate(rundir, meta, warmup_fraction=0.5)
     except openfoam.FoamReadError as err:
-        log.write(f"drive: kept ({err})\n")
-        return drive.Decision(None, jump, None, str(err))
-    mat = meta["material"]
-    assert isinstance(mat, dict)
-    lengths = [float(v) for v in meta["lengths"]]  # type: ignore[union-attr]
-    decision = drive.decide(
-        rate, jump, solids_weight(meta), float(mat["rho_g"]), lengths[0] * lengths[1]
-    )
+        decision = drive.Decision(None, jump, None, f"kept ({err})")
+    else:
+        mat = meta["material"]
+        assert isinstance(mat, dict)
+        lengths = [float(v) for v in meta["lengths"]]  # type: ignore[union-attr]
+        area = lengths[0] * lengths[1]
+        decision = drive.decide(rate, jump, solids_weight(meta), float(mat["rho_g"]), area)
     log.write(f"drive at t = {latest:.6g} s: {decision.reason}\n")
     if decision.changed:
-        drive.record(rundir, latest, decision)  # first: the files follow the log, below
-    # the p files the solver restarts from carry the jump the log says (also repairs a
-    # restart killed between the two writes)
+        drive.record(rundir, latest, decision)
     target = drive.jump_at(rundir, latest + dt, designed, dt)
     files = [d / "p" for d in _time_dirs_at(rundir, latest, dt)]
     if decision.changed and not files:
@@ -307,6 +306,8 @@ def correct_drive(rundir: Path, latest: float, log: TextIO) -> drive.Decision:
     for f in files:
         if abs(openfoam.pressure_jump_in(f) - target) > 1e-9 * abs(target):
             openfoam.set_pressure_jump(f, target)
+            if not decision.changed:
+                log.write(f"drive: {f} set to the logged fixedJump {target:.10g}\n")
     log.flush()
     return decision
 
