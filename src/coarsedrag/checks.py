@@ -143,5 +143,5 @@ def case_checks(
         )
     rate, corrections, sentence = mixture_message(momentum)
     return CaseChecks(
-        times, slips, ratios, steady, drift, budget, msg + sentence, rate, corrections
+        times, slips, ratios, steady, drift, budget, msg + "." + sentence, rate, corrections
     )
