@@ -72,7 +72,7 @@ properties:
       drive_correction:
         type: boolean
         default: true
-        description: "dpmfoam/mppic: at each restart (chunk or resume) after the warm-up, shift the fixedJump when the mixture momentum drifts steadily by more than 0.2 % of the solids' buoyant weight (drive.py; corrections in the run's coarsedrag.drive.json)"
+        description: "dpmfoam/mppic: at each restart (a chunk, a resumed run, and the end of the warm-up, where the run stops once for it), shift the fixedJump when the mixture momentum drifts steadily by more than 0.2 % of the solids' buoyant weight (drive.py; corrections in the run's coarsedrag.drive.json)"
       seed: {type: integer, minimum: 0, default: 1}
       packing:
         enum: [liggghts, random]
