@@ -6,13 +6,18 @@ import json
 import numpy as np
 import pytest
 
-from coarsedrag import config, cost, drive, packing, physics, runner
-from coarsedrag.cases import dpmfoam, plan
+from coarsedrag import config, cost, drive, physics, runner
+from coarsedrag.cases import dpmfoam
 from coarsedrag.readers import openfoam
 
-from .conftest import needs_openfoam
+from .conftest import needs_openfoam, smoke_template
 
-W = 2.1e-6  # N: the solids' buoyant weight in the smoke box (660 particles of 75 um)
+SMOKE = config.cases(config.validate(config.load("smoke")))[0]
+# the smoke box's solids' buoyant weight [N] and cross-section [m^2]: realistic magnitudes
+W = physics.gas_buoyant_weight(
+    SMOKE.n_particles, SMOKE.d_p, SMOKE.material.rho_p, SMOKE.material.rho_g, SMOKE.material.gravity
+)
+AREA = SMOKE.lengths[0] * SMOKE.lengths[1]
 
 
 def test_the_rate_of_a_straight_line_is_its_slope_in_units_of_the_weight():
@@ -40,7 +45,7 @@ def test_a_bending_series_is_not_steady_and_keeps_the_drive():
 
 
 def test_the_decision_shifts_the_jump_to_cancel_a_steady_drift_and_clamps_a_wild_one():
-    rho_g, area = 1.2, 8.1e-7  # the smoke box: 12 x 12 d_p of 75 um
+    rho_g, area = SMOKE.material.rho_g, AREA
     jump = -2.05
     t = np.linspace(0.0, 0.01, 50)
     for frac in (0.05, -0.03):
@@ -105,14 +110,8 @@ def test_a_wrong_drive_is_corrected_between_restart_chunks(tmp_path, capsys):
     one, and over the snapshots the
     mixture momentum is balanced within 1 % of the weight. The snapshot reader uses the
     corrected jump: the periodic pressure part has no ramp after the correction."""
-    cfg = config.load("smoke")
-    cfg["solver"]["tasks"] = 2
-    cfg["schedule"] = {"warmup_tau": 0.2, "snapshot_every_tau": 0.1, "snapshots": 3}
-    cfg = config.validate(cfg)
-    case = config.cases(cfg)[0]
-    p = plan.plan_case(case, cfg)
-    x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=1)
-    tmpl = dpmfoam.write_case(case, cfg, p, tmp_path / "tmpl", x)
+    schedule = {"warmup_tau": 0.2, "snapshot_every_tau": 0.1, "snapshots": 3}
+    _, case, p, tmpl = smoke_template(tmp_path / "tmpl", tasks=2, schedule=schedule)
     designed = dpmfoam.pressure_jump(case)
     meta = json.loads((tmpl / "coarsedrag.json").read_text())
     meta["pressure_jump"] = 1.05 * designed

@@ -130,3 +130,22 @@ def test_buoyant_weight():
     assert physics.buoyant_weight(n, d, phi, MAT) == pytest.approx(
         n * math.pi / 6 * d**3 * (1500 - rho_bar) * 9.81, rel=1e-14
     )
+
+
+def test_model_b_terminal_velocity_balances_openfoams_drag_and_is_slower():
+    """OpenFOAM's WenYuDrag is beta_i / eps: more drag, so a lower settling speed, between
+    eps (the Stokes limit, drag linear in the slip) and 1 times model A's; its own balance
+    holds exactly."""
+    d, phi = 150e-6, 0.1
+    a = physics.wen_yu_terminal_velocity(d, phi, MAT)
+    b = physics.wen_yu_terminal_velocity(d, phi, MAT, model="B")
+    weight = physics.particle_volume(d) * (MAT.rho_p - MAT.rho_g) * MAT.gravity
+    drag = physics.wen_yu_beta_openfoam(phi, b, d, MAT.rho_g, MAT.mu_g) * b
+    assert drag == pytest.approx(weight, rel=1e-10)
+    assert (1 - phi) * a < b < a
+    with pytest.raises(ValueError, match="model 'C'"):
+        physics.wen_yu_terminal_velocity(d, phi, MAT, model="C")
+    n = 660
+    assert physics.gas_buoyant_weight(n, d, MAT.rho_p, MAT.rho_g, MAT.gravity) == pytest.approx(
+        n * weight, rel=1e-14
+    )

@@ -7,9 +7,15 @@ from coarsedrag import config, drive, physics, runner
 from coarsedrag.cases import dpmfoam, plan
 from coarsedrag.readers import openfoam
 
-from .conftest import needs_openfoam
+from .conftest import needs_openfoam, smoke_template
 
 pytestmark = [needs_openfoam, pytest.mark.solver]
+
+
+def _wen_yu_slip(case, phi: float) -> float:
+    """The slip at which DPMFoam's drag (model B) carries one particle's buoyant weight
+    (gas buoyancy: its ``gravity`` force)."""
+    return physics.wen_yu_terminal_velocity(case.d_p, phi, case.material, model="B")
 
 
 def test_single_particle_settles_at_the_wen_yu_terminal_velocity(tmp_path):
@@ -23,7 +29,7 @@ def test_single_particle_settles_at_the_wen_yu_terminal_velocity(tmp_path):
     """
     d = 75e-6
     cfg = config.load("smoke")
-    vp = np.pi / 6 * d**3
+    vp = physics.particle_volume(d)
     cfg["cases"] = [{"d_p": d, "phi": vp / (80 * d) ** 3}]
     cfg["domain"] = {"size_dp": [80, 80, 80], "cell_dp": 20}
     cfg["analysis"]["filter_cells"] = [1]
@@ -37,17 +43,8 @@ def test_single_particle_settles_at_the_wen_yu_terminal_velocity(tmp_path):
     start = np.array([[0.5, 0.5, 0.5]]) * np.asarray(case.lengths)
     tmpl = dpmfoam.write_case(case, cfg, p, tmp_path / "tmpl", start)
     runner.run_case(tmpl, tmp_path / "run", tmp_path / "log.txt")
-    m = case.material
-    v_cell = case.cell_size**3
-    eps = 1 - vp / v_cell
-    weight = vp * (m.rho_p - m.rho_g) * m.gravity
-
-    def residual(w):
-        return physics.wen_yu_beta_openfoam(1 - eps, w, d, m.rho_g, m.mu_g) * w - weight
-
-    from scipy.optimize import brentq
-
-    expected = brentq(residual, 1e-6, 5.0)
+    # model B at the voidage of the particle's own cell
+    expected = physics.wen_yu_terminal_velocity(d, vp / case.cell_size**3, case.material, model="B")
     slips, snaps = [], []
     for t in p.snapshot_times:
         s = openfoam.read_snapshot(tmp_path / "run", t)
@@ -82,43 +79,22 @@ def test_homogeneous_suspension_slip_and_momentum_budget(tmp_path):
     cells with them -- the self-induced velocity of point-particle CFD-DEM on fine grids,
     worth knowing when reading corrections.
     """
-    from scipy.optimize import brentq
+    from coarsedrag import checks, filtering
 
-    from coarsedrag import checks, filtering, packing
-
-    cfg = config.load("smoke")
-    cfg["solver"]["tasks"] = 2
-    cfg["schedule"] = {"warmup_tau": 1.5, "snapshot_every_tau": 0.25, "snapshots": 2}
-    cfg = config.validate(cfg)
-    case = config.cases(cfg)[0]
-    p = plan.plan_case(case, cfg)
-    x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=1)
-    tmpl = dpmfoam.write_case(case, cfg, p, tmp_path / "tmpl", x)
+    schedule = {"warmup_tau": 1.5, "snapshot_every_tau": 0.25, "snapshots": 2}
+    _, case, p, tmpl = smoke_template(tmp_path / "tmpl", tasks=2, schedule=schedule)
     runner.run_case(tmpl, tmp_path / "run", tmp_path / "log.txt", tasks=2)
-    m = case.material
-    weight = physics.particle_volume(case.d_p) * (m.rho_p - m.rho_g) * m.gravity
-    expected = brentq(
-        lambda w: physics.wen_yu_beta_openfoam(case.phi, w, case.d_p, m.rho_g, m.mu_g) * w - weight,
-        1e-6,
-        5.0,
-    )
+    expected = _wen_yu_slip(case, case.phi)
     snaps = [openfoam.read_snapshot(tmp_path / "run", t) for t in p.snapshot_times]
     local = np.mean(
         [(filtering.interpolate(s.u_g, s.x, s.spacing, "cell") - s.v)[:, 2].mean() for s in snaps]
     )
 
-    def wen_yu_slip(phi: float) -> float:
-        return brentq(
-            lambda w: physics.wen_yu_beta_openfoam(phi, w, case.d_p, m.rho_g, m.mu_g) * w - weight,
-            1e-6,
-            5.0,
-        )
-
     own = []
     for s in snaps:
         phi_cell = np.round(filtering.interpolate(s.phi, s.x, s.spacing, "cell"), 8)
         values, inverse = np.unique(phi_cell, return_inverse=True)
-        own.append(np.array([wen_yu_slip(v) for v in values])[inverse].mean())
+        own.append(np.array([_wen_yu_slip(case, v) for v in values])[inverse].mean())
     own_slip = float(np.mean(own))
     assert own_slip < local < expected
     assert local == pytest.approx(own_slip, rel=0.05)
@@ -151,19 +127,6 @@ def test_homogeneous_suspension_slip_and_momentum_budget(tmp_path):
 # The corners of the parameter space run through the whole chain in tests/test_extremes.py.
 
 
-def _wen_yu_slip(case, phi: float) -> float:
-    """The slip at which DPMFoam's drag (model B) carries one particle's buoyant weight."""
-    from scipy.optimize import brentq
-
-    m = case.material
-    weight = physics.particle_volume(case.d_p) * (m.rho_p - m.rho_g) * m.gravity
-    return brentq(
-        lambda w: physics.wen_yu_beta_openfoam(phi, w, case.d_p, m.rho_g, m.mu_g) * w - weight,
-        1e-6,
-        5.0,
-    )
-
-
 @pytest.mark.parametrize("cell_dp", [6, 3])
 def test_homogeneous_suspension_initial_slip_is_wen_yu_at_its_phi(tmp_path, cell_dp):
     """2640 particles at <phi> = 0.1 in a 24^3 d_p box, DPMFoam with the collisions switched
@@ -180,18 +143,12 @@ def test_homogeneous_suspension_initial_slip_is_wen_yu_at_its_phi(tmp_path, cell
     the test above)."""
     import re
 
-    from coarsedrag import checks, filtering, packing
+    from coarsedrag import checks, filtering
 
-    cfg = config.load("smoke")
-    cfg["solver"]["tasks"] = 1
-    cfg["domain"] = {"size_dp": [24, 24, 24], "cell_dp": cell_dp}
-    cfg["schedule"] = {"warmup_tau": 0.0, "snapshot_every_tau": 0.25, "snapshots": 2}
-    cfg = config.validate(cfg)
-    case = config.cases(cfg)[0]
+    schedule = {"warmup_tau": 0.0, "snapshot_every_tau": 0.25, "snapshots": 2}
+    domain = {"size_dp": [24, 24, 24], "cell_dp": cell_dp}
+    _, case, p, tmpl = smoke_template(tmp_path / "tmpl", tasks=1, schedule=schedule, domain=domain)
     assert case.n_particles == 2640
-    p = plan.plan_case(case, cfg)
-    x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=1)
-    tmpl = dpmfoam.write_case(case, cfg, p, tmp_path / "tmpl", x)
     props = tmpl / "constant" / "kinematicCloudProperties"
     text, n = re.subn(r"collisionModel\s+pairCollision;", "collisionModel none;", props.read_text())
     assert n == 1

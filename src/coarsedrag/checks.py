@@ -124,7 +124,9 @@ def case_checks(
     for s in snaps:
         times.append(float(s.time))
         slips.append(float(s.mean_slip()[2]))
-        weight = s.n_particles * s.particle_volume * (s.rho_p - s.rho_g) * abs(s.gravity[2])
+        weight = physics.gas_buoyant_weight(
+            s.n_particles, s.d_p, s.rho_p, s.rho_g, abs(float(s.gravity[2]))
+        )
         drag = s.f_drag if s.f_drag is not None else solver_drag(s, interpolation)
         ratios.append(float(drag[:, 2].sum() / weight))
     steady, drift = steady_state(slips, tolerance)

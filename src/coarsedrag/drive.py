@@ -16,8 +16,9 @@ Delta jump = rate / (rho_g L_x L_y) (the jump is kinematic, negative on zmin).
 "Steady" matters: in the start-up transient the measured mixture momentum is not a
 straight line (the cloud's momentum reaches the gas one step late, so while the particles
 accelerate the series bends; seen: an apparent -25 % of the weight, halving each step).
-The rate is fitted over the steady window only -- after the warm-up and after the last
-correction -- and used only when the fits of the window's two halves agree.
+The rate is fitted over a window that leaves the start-up out -- from half the warm-up
+(the report: from its end) and from the last correction on -- and used only when the fits
+of the window's two halves agree.
 
 Every correction is recorded in the run directory (``coarsedrag.drive.json``), so a reader
 knows which jump produced a written time (``jump_at``).
@@ -33,6 +34,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 DRIVE_LOG = "coarsedrag.drive.json"
+GAS_MOMENTUM = "gasMomentum"  # function object: weightedVolIntegrate(U.air) by alpha.air
+CLOUD_MOMENTUM = "cloudMomentum"  # the cloud's "Linear momentum" lines, kept by the runner
 TOLERANCE = 2e-3  # of the solids' buoyant weight: below this the drive is kept
 MIN_STEPS = 12  # fewer steps in the window: no rate is fitted
 AGREEMENT = 0.25  # the halves' rates must agree within this fraction of the rate (+ TOLERANCE)

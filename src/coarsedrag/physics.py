@@ -81,6 +81,15 @@ def mixture_density(phi: float, rho_p: float, rho_g: float) -> float:
     return phi * rho_p + (1.0 - phi) * rho_g
 
 
+def gas_buoyant_weight(
+    n_particles: float, d_p: float, rho_p: float, rho_g: float, gravity: float
+) -> float:
+    """N V_p (rho_p - rho_g) |g| [N]: the weight the drag carries at steady state where
+    the particles' buoyancy comes from the gas density alone (DPMFoam's ``gravity`` force,
+    m g (1 - rho_g/rho_p)); the unit of the drive correction's rates."""
+    return n_particles * particle_volume(d_p) * (rho_p - rho_g) * gravity
+
+
 def buoyant_weight(n_particles: int, d_p: float, phi: float, mat: Material) -> float:
     """Total buoyant weight N V_p (rho_p - rho_bar) |g| of the solids [N].
 
@@ -146,18 +155,27 @@ def wen_yu_beta_openfoam(
 
 
 def wen_yu_terminal_velocity(
-    d_p: float, phi: float, mat: Material, *, buoyancy_density: float | None = None
+    d_p: float,
+    phi: float,
+    mat: Material,
+    *,
+    buoyancy_density: float | None = None,
+    model: str = "A",
 ) -> float:
     """Settling speed at which Wen & Yu drag balances the buoyant weight of a particle.
 
     ``buoyancy_density`` defaults to the gas density (a single particle); pass the
-    mixture density for a homogeneous suspension in the periodic box.
+    mixture density for a homogeneous suspension in the periodic box. ``model`` ``A`` is
+    beta_i (the paper, CFDEMcoupling), ``B`` OpenFOAM's WenYuDrag (beta_i / eps).
     """
     rho_b = mat.rho_g if buoyancy_density is None else buoyancy_density
     weight = particle_volume(d_p) * (mat.rho_p - rho_b) * mat.gravity
+    if model not in ("A", "B"):
+        raise ValueError(f"Wen & Yu model {model!r}: A (beta_i) or B (beta_i / eps)")
+    coefficient = wen_yu_beta_particle if model == "A" else wen_yu_beta_openfoam
 
     def residual(w: float) -> float:
-        return float(wen_yu_beta_particle(phi, w, d_p, mat.rho_g, mat.mu_g)) * w - weight
+        return float(coefficient(phi, w, d_p, mat.rho_g, mat.mu_g)) * w - weight
 
     hi = 10.0 * stokes_terminal_velocity(d_p, mat.rho_p, mat.rho_g, mat.mu_g, mat.gravity)
     return float(brentq(residual, 0.0, hi, xtol=1e-14, rtol=1e-12))

@@ -120,7 +120,7 @@ def prepare(template: Path, rundir: Path, log: TextIO, mesh: bool = True) -> dic
 def _series_file(rundir: Path, start: float) -> Path:
     """Where the cloud momentum of a run started at ``start`` goes: next to the gas
     function object's output, in OpenFOAM's postProcessing/<name>/<start time>/ layout."""
-    d = rundir / "postProcessing" / openfoam.CLOUD_MOMENTUM / f"{start:.12g}"
+    d = rundir / "postProcessing" / drive.CLOUD_MOMENTUM / f"{start:.12g}"
     d.mkdir(parents=True, exist_ok=True)
     return d / "momentum.dat"
 
@@ -211,24 +211,32 @@ def _run_cfdem(
 
 
 def solids_weight(meta: dict[str, object]) -> float:
-    """N V_p (rho_p - rho_g) |g| of a case [N]: what the drag carries at steady state."""
-    from .physics import particle_volume
+    """The weight a case's drag carries at steady state [N] (``physics.gas_buoyant_weight``)."""
+    from .physics import gas_buoyant_weight
 
     mat = meta["material"]
     assert isinstance(mat, dict)
-    n = float(meta["n_particles"])  # type: ignore[arg-type]
-    vp = particle_volume(float(meta["d_p"]))  # type: ignore[arg-type]
-    return n * vp * (float(mat["rho_p"]) - float(mat["rho_g"])) * float(mat["gravity"])
+    return gas_buoyant_weight(
+        float(meta["n_particles"]),  # type: ignore[arg-type]
+        float(meta["d_p"]),  # type: ignore[arg-type]
+        float(mat["rho_p"]),
+        float(mat["rho_g"]),
+        float(mat["gravity"]),
+    )
 
 
 def mixture_rate(
-    rundir: Path, meta: dict[str, object] | None = None, warmup_fraction: float = 1.0
+    rundir: Path,
+    meta: dict[str, object] | None = None,
+    warmup_fraction: float = 1.0,
+    series: openfoam.MomentumSeries | None = None,
 ) -> drive.Rate | None:
     """The mixture-momentum rate (/ solids' buoyant weight) over the run's steady window:
     after ``warmup_fraction`` of the warm-up (the whole of it for the report, the second
-    half of it for a correction) and after the latest drive correction."""
+    half of it for a correction) and after the latest drive correction. ``series``: the
+    run's momentum series when the caller has read it already."""
     meta = meta if meta is not None else openfoam.case_metadata(rundir)
-    series = openfoam.momentum_series(rundir)
+    series = series if series is not None else openfoam.momentum_series(rundir)
     warm = warmup_fraction * float(meta.get("warmup_end", 0.0))  # type: ignore[arg-type]
     t_from = max(warm, drive.last_correction(rundir))
     return drive.momentum_rate(series.t, series.mixture[:, 2], solids_weight(meta), t_from)
@@ -246,7 +254,7 @@ def momentum_summary(rundir: Path, points: int = 400) -> dict[str, object]:
         return {"measured": False, "why": "cfdem: no per-step momentum series is kept"}
     try:
         series = openfoam.momentum_series(rundir)
-        rate = mixture_rate(rundir, meta)
+        rate = mixture_rate(rundir, meta, series=series)
     except openfoam.FoamReadError as err:
         return {"measured": False, "why": str(err)}
     from .physics import particle_mass, particle_volume
@@ -299,7 +307,7 @@ def correct_drive(rundir: Path, latest: float, log: TextIO) -> drive.Decision:
     log.write(f"drive at t = {latest:.6g} s: {decision.reason}\n")
     if decision.changed:
         drive.record(rundir, latest, decision)
-    target = drive.jump_at(rundir, latest + dt, designed, dt)
+    target = decision.new_jump if decision.new_jump is not None else jump
     files = [d / "p" for d in _time_dirs_at(rundir, latest, dt)]
     if decision.changed and not files:
         raise SolverError(f"{rundir}: no p file at t = {latest:.6g} s to correct the drive")
@@ -322,11 +330,10 @@ def _time_dirs_at(rundir: Path, t: float, dt: float) -> list[Path]:
     return found
 
 
-def _stops(times: list[tuple[float, Path]], warm: float, end_time: float) -> list[float]:
-    """Where the solver stops on the way to ``end_time``: there, and first at the end of
-    the warm-up ``warm`` (when the run is before it), so that the drive is corrected before
-    the first snapshot. Nothing when the run is already at ``end_time``."""
-    latest = times[-1][0] if times else 0.0
+def _stops(latest: float, warm: float, end_time: float) -> list[float]:
+    """Where the solver, now at ``latest``, stops on the way to ``end_time``: there, and
+    first at the end of the warm-up ``warm`` (when the run is before it), so that the drive
+    is corrected before the first snapshot. Nothing when the run is already at ``end_time``."""
     if latest >= end_time * (1 - 1e-9):
         return []
     if 0 < warm and latest < warm * (1 - 1e-9) and warm < end_time * (1 - 1e-9):
@@ -362,7 +369,7 @@ def run_case(
         since = (openfoam.time_directories(foam)[-1][0], time.monotonic())
         correct = not cfdem and bool(meta.get("drive_correction", False))
         warm = float(meta.get("warmup_end", 0.0))  # type: ignore[arg-type]
-        for stop in _stops(openfoam.time_directories(foam), warm if correct else 0.0, end_time):
+        for stop in _stops(since[0], warm if correct else 0.0, end_time):
             # the time the solver restarts from: a decomposed run's own, else the case's
             procs = rundir / "processor0"
             where = procs if tasks > 1 and not cfdem and procs.is_dir() else foam

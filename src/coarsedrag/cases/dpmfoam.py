@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import foamdict, physics
+from .. import drive, foamdict, physics
 from ..config import Case
 from .plan import Plan
 
@@ -144,7 +144,7 @@ def _control_dict(
             },
             # the gas momentum / rho_g every step: with the cloud's "Linear momentum" log line
             # the mixture momentum whose rate the drive correction cancels (drive.py)
-            "gasMomentum": {
+            drive.GAS_MOMENTUM: {
                 "type": "volFieldValue",
                 "libs": '("libfieldFunctionObjects.so")',
                 "fields": ["U.air"],

@@ -291,10 +291,6 @@ def set_pressure_jump(p_file: Path, jump: float) -> None:
         tmp.write_bytes(raw[: m.start(2)] + repr(float(jump)).encode() + raw[m.end(2) :])
 
 
-GAS_MOMENTUM = "gasMomentum"  # function object: weightedVolIntegrate(U.air) by alpha.air
-CLOUD_MOMENTUM = "cloudMomentum"  # the cloud's "Linear momentum" lines, kept by the runner
-
-
 @dataclass
 class MomentumSeries:
     """Per-step momentum of the box [kg m/s]: gas (rho_g sum alpha u V) and particles."""
@@ -345,12 +341,12 @@ def momentum_series(case: Path) -> MomentumSeries:
     function object and the cloud's own log lines, on the steps both have."""
     case = Path(case)
     rho_g = float(case_metadata(case)["material"]["rho_g"])  # type: ignore[index]
-    tg, g = _series_rows(case / "postProcessing" / GAS_MOMENTUM, "*.dat")
-    tp, pp = _series_rows(case / "postProcessing" / CLOUD_MOMENTUM, "*.dat")
+    tg, g = _series_rows(case / "postProcessing" / drive.GAS_MOMENTUM, "*.dat")
+    tp, pp = _series_rows(case / "postProcessing" / drive.CLOUD_MOMENTUM, "*.dat")
     if tg.size == 0 or tp.size == 0:
         raise FoamReadError(
-            f"{case}/postProcessing: no {GAS_MOMENTUM} or {CLOUD_MOMENTUM} series (a run from "
-            "an older coarsedrag, or one that never stepped)"
+            f"{case}/postProcessing: no {drive.GAS_MOMENTUM} or {drive.CLOUD_MOMENTUM} "
+            "series (a run from an older coarsedrag, or one that never stepped)"
         )
     kg = np.round(tg, 12)
     kp = np.round(tp, 12)
