@@ -42,14 +42,17 @@ solver:
 analysis:
   filter_cells: [3, 5, 7]   # box filter widths in cells (odd); Delta_f = n * cell
   parcel_sizes: [1, 8, 27]  # particles per parcel, n_p
-  mapping: kernel           # particle data to cells: kernel | trilinear
+  resolved_force: solver    # solver: the drag the solver applied | recomputed: the authors' convention
+  mapping: kernel           # particles to cells for `recomputed`: kernel | trilinear
+  filtered_interpolation: consistent  # filtered values at particles: consistent | trilinear
+  estimator: force_ratio    # bin value: force_ratio | coefficient_ratio (paper) | mean_ratio (authors)
+  drag_form: solver         # Wen & Yu form of the figures: solver | A (paper) | B (OpenFOAM)
   directions: [z]
   phi_bin_width: 0.02
   phi_bin_max: 0.64
   phi_max: 0.587            # Parmentier phi_max
   min_bin_count: 30         # bins with fewer samples are flagged
   min_slip: 1.0e-6          # |filtered slip| below this [m/s]: sample counted, excluded from sum_num
-  resolved_interpolation: solver  # gas at particles for the resolved drag: solver | cell | trilinear
   parcel_seed_fraction: 1.0 # share of particles seeding a parcel (speed/accuracy knob)
   parcel_seed: 0
 
@@ -61,5 +64,5 @@ tradeoff:               # `snakemake tradeoff`: one knob at a time against the r
     cell_factor: 1.333      # a coarser grid (the nearest cell that divides the box)
     snapshots_factor: 0.5   # fewer snapshots: a shorter run
     parcel_seed_fraction: 0.25  # parcels seeded from a quarter of the particles
-    mapping: true           # kernel <-> trilinear particle-to-grid mapping
+    resolved_force: true    # the solver's drag <-> the authors' recomputed convention
   variants: {}          # extra ones: name -> overrides, e.g. {long_warmup: {schedule: {warmup_tau: 1}}}

@@ -54,6 +54,13 @@ properties:
       warmup_tau: {type: number, minimum: 0}
       snapshot_every_tau: {type: number, exclusiveMinimum: 0}
       snapshots: {type: integer, minimum: 1}
+      baseline_snapshots:
+        type: integer
+        minimum: 0
+        maximum: 10
+        default: 3
+        description: "early snapshots while the suspension is still homogeneous (t <= baseline_until_tau and before the warm-up ends): the self-induced-velocity baseline of the corrections; 0: none"
+      baseline_until_tau: {type: number, exclusiveMinimum: 0, default: 0.3}
   backend:
     enum: [dpmfoam, mppic, cfdem]
   solver:
@@ -102,10 +109,22 @@ properties:
       phi_max: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.587}
       min_bin_count: {type: integer, minimum: 1, default: 30}
       min_slip: {type: number, minimum: 0, default: 1.0e-6}
-      resolved_interpolation:
-        enum: [solver, cell, trilinear]
+      resolved_force:
+        enum: [solver, recomputed]
         default: solver
-        description: "gas values at particles for the resolved drag; solver = as solver.interpolation"
+        description: "solver: the drag the solver applied (particles/f_drag, solver phi, cell counts); recomputed: the paper's authors' convention (kernel re-mapping, Wen & Yu model A recomputed with kernel-weighted gas values)"
+      filtered_interpolation:
+        enum: [consistent, trilinear]
+        default: consistent
+        description: "filtered values at a particle: gathered as the resolved ones (cell for solver, the kernel for recomputed) or trilinear"
+      estimator:
+        enum: [force_ratio, coefficient_ratio, mean_ratio]
+        default: force_ratio
+        description: "bin value: force_ratio = sum F / sum beta_WY w~ (primary); coefficient_ratio = sum(F/w~) / sum beta_WY (the paper's); mean_ratio = mean of per-sample ratios (the authors' code)"
+      drag_form:
+        enum: [solver, A, B]
+        default: solver
+        description: "Wen & Yu form of the figures' normalisation: solver = the fine solver's (B for DPMFoam/MPPICFoam, A for CFDEM); both are always in the tables and summary.json"
       parcel_seed_fraction:
         type: number
         exclusiveMinimum: 0
@@ -154,7 +173,7 @@ properties:
           cell_factor: {type: number, exclusiveMinimum: 1, maximum: 10, default: 1.333}
           snapshots_factor: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5}
           parcel_seed_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.25}
-          mapping: {type: boolean, default: true, description: "kernel <-> trilinear"}
+          resolved_force: {type: boolean, default: true, description: "the solver's drag <-> the authors' recomputed convention"}
       variants:
         type: object
         description: "extra variants: name -> config overrides merged onto the scene"

@@ -18,6 +18,7 @@ RES = f"results/{SCENE}"
 LOGS = f"{RES}/logs"
 CASES = {case.name: case for case in cdconfig.cases(config)}
 SNAPSHOTS = [f"{k:03d}" for k in range(1, config["schedule"]["snapshots"] + 1)]
+BASELINE = {name: stages.baseline_keys(config, case) for name, case in CASES.items()}
 ESTIMATES = {name: cost.estimate_case(case, config) for name, case in CASES.items()}
 try:
     TRADEOFF = tradeoff.variants(config)
@@ -30,7 +31,7 @@ CONTAINER = config["cluster"]["container"] or None
 
 wildcard_constraints:
     case=r"d[0-9.]+_phi[0-9.]+",
-    k=r"[0-9]{3}",
+    k=r"[0-9]{3}|b[0-9]{2}",
     chunk=r"[0-9]+",
     variant=r"[a-z0-9_]+",
 
@@ -62,9 +63,18 @@ def get_all_snapshot_tables():
     return expand(f"{RES}/corrections/{{case}}/{{k}}.parquet", case=CASES, k=SNAPSHOTS)
 
 
+def get_baseline_tables():
+    return [
+        f"{RES}/corrections/{case}/{k}.parquet"
+        for case, keys in BASELINE.items()
+        for k in keys
+    ]
+
+
 GROUPS = sorted({stages.group_name(case.d_p) for case in CASES.values()})
 ANALYSIS = [
-    f"{RES}/analysis/{name}.csv" for name in ("corrections", "extrapolation", "kappa")
+    f"{RES}/analysis/{name}.csv"
+    for name in ("corrections", "extrapolation", "kappa", "baseline")
 ]
 
 

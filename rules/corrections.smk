@@ -36,7 +36,8 @@ rule corrections:
 
 rule analyse:
     input:
-        get_all_snapshot_tables(),
+        tables=get_all_snapshot_tables(),
+        baseline=get_baseline_tables(),
     output:
         ANALYSIS,
         summary=f"{RES}/summary.json",

@@ -1,16 +1,23 @@
-"""Corrections with intervals, Delta_f -> infinity limits and kappa from every snapshot table."""
+"""Corrections with intervals, Delta_f -> infinity limits and kappa from every snapshot table
+(and the self-induced-velocity baseline from the early snapshots' tables)."""
 
 from collections import defaultdict
 from pathlib import Path
 
 from coarsedrag import stages
 
-tables = defaultdict(list)
-for path in map(Path, snakemake.input):
-    tables[path.parent.name].append(path)
+
+def by_case(paths):
+    tables = defaultdict(list)
+    for path in map(Path, paths):
+        tables[path.parent.name].append(path)
+    return {case: sorted(p) for case, p in tables.items()}
+
+
 stages.analyse(
-    {case: sorted(paths) for case, paths in tables.items()},
+    by_case(snakemake.input.tables),
     snakemake.config,
     Path(snakemake.output[0]).parent,
     Path(snakemake.output.summary),
+    baseline_tables=by_case(snakemake.input.baseline),
 )

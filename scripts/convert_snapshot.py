@@ -6,7 +6,7 @@ from coarsedrag import stages
 
 stages.convert(
     Path(snakemake.params.rundir),
-    int(snakemake.wildcards.k),
+    snakemake.wildcards.k,
     Path(snakemake.output[0]),
     scene=snakemake.params.scene,
 )

@@ -54,7 +54,7 @@ def random_snapshot(
     phi = np.clip(0.1 + 0.05 * rng.standard_normal(shape), 0.001, 0.5)
     u_g = 0.05 * rng.standard_normal((*shape, 3))
     u_g[..., 2] += 0.5
-    return Snapshot(
+    snap = Snapshot(
         time=0.1,
         d_p=d_p,
         rho_p=1500.0,
@@ -72,6 +72,11 @@ def random_snapshot(
         backend="synthetic",
         source="tests",
     )
+    # the drag a model-B solver with `cell` interpolation would have applied
+    from coarsedrag import checks
+
+    snap.f_drag = checks.solver_drag(snap, "cell", "B")
+    return snap
 
 
 @pytest.fixture

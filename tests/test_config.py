@@ -41,7 +41,13 @@ def test_paper_scene_is_the_paper_study():
         (300e-6, 0.2),
     }
     assert cfg["domain"] == {"size_dp": [240, 240, 960], "cell_dp": 3}
-    assert cfg["schedule"] == {"warmup_tau": 10, "snapshot_every_tau": 1, "snapshots": 20}
+    assert cfg["schedule"] == {
+        "warmup_tau": 10,
+        "snapshot_every_tau": 1,
+        "snapshots": 20,
+        "baseline_snapshots": 3,
+        "baseline_until_tau": 0.3,
+    }
     case = config.cases(cfg)[0]
     assert case.shape == (80, 80, 320)
     assert cfg["material"] == {
@@ -160,3 +166,12 @@ def test_binary_output_is_refused_for_cfdem_only():
     demo = config.load()
     demo["solver"]["write_format"] = "binary"
     assert config.validate(demo)["solver"]["write_format"] == "binary"
+
+
+def test_a_closure_refuses_filters_wider_than_a_third_of_the_lateral_box():
+    cfg = config.load("workstation")  # 48 d_p = 16 cells across: widths up to 5 cells
+    cfg["analysis"]["filter_cells"] = [1, 3, 7]
+    with pytest.raises(config.ConfigError, match=r"filter_cells.2: width 7 cells .* third"):
+        config.validate(cfg)
+    cfg["purpose"] = "demo"  # showing the machinery: allowed (and not a closure)
+    config.validate(cfg)

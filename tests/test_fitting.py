@@ -30,7 +30,8 @@ def synthetic_tables(seed, snapshots=20, rho=0.5, sigma=0.03):
     for s in range(snapshots):
         rows = []
         for w in WIDTHS_DP:
-            n = np.full(nb, 200.0)
+            # 200 independent filter volumes per bin (fitting.effective_count)
+            n = np.full(nb, 200.0 * (w // 3) ** 3)
             den = n * 1.0
             r = true_ratio(w, centres) + noise[s] + 0.005 * rng.standard_normal(nb)
             rows.append(
@@ -50,6 +51,7 @@ def synthetic_tables(seed, snapshots=20, rho=0.5, sigma=0.03):
                         "sum_den": den,
                         "sum_force": den * r,
                         "sum_model_force": den,
+                        "sum_ratio": n * r,
                     }
                 )
             )
@@ -69,16 +71,21 @@ def test_extrapolation_recovers_the_prescribed_limit_without_noise():
     for t in tables["case"]:
         centres = 0.5 * (t["phi_lo"] + t["phi_hi"])
         exact = true_ratio(t["filter_dp"].to_numpy(), centres.to_numpy())
-        t["sum_num"] = t["sum_den"] * exact
+        for num, den in (("sum_num", "sum_den"), ("sum_force", "sum_model_force")):
+            t[num] = t[den] * exact
+        t["sum_ratio"] = t["n_used"] * exact
     st = fitting.stack(tables)
-    corr, reps = fitting.correction_table(st, n_boot=20)
-    ext = fitting.extrapolate(corr, reps)
-    phi = ext["phi_mean"].to_numpy()
-    np.testing.assert_allclose(
-        ext["intercept"], 1 - KAPPA * correlations.parmentier_h(phi), atol=1e-12
-    )
-    kap = fitting.fit_kappa(ext, reps, fitting.interval_of(corr, 0.95))
-    assert kap["kappa"].iloc[0] == pytest.approx(KAPPA, rel=1e-10)
+    for estimator in fitting.ESTIMATORS:
+        corr, reps = fitting.correction_table(st, n_boot=20, estimator=estimator)
+        assert corr["reliable"].all()
+        ext = fitting.extrapolate(corr, reps)
+        phi = ext["phi_mean"].to_numpy()
+        np.testing.assert_allclose(
+            ext["intercept"], 1 - KAPPA * correlations.parmentier_h(phi), atol=1e-12
+        )
+        kap = fitting.fit_kappa(ext, reps, fitting.interval_of(corr, 0.95))
+        assert kap["kappa"].iloc[0] == pytest.approx(KAPPA, rel=1e-10)
+        assert kap["kappa_unweighted"].iloc[0] == pytest.approx(KAPPA, rel=1e-10)
 
 
 def test_kappa_is_recovered_within_its_interval():
@@ -123,3 +130,32 @@ def test_bootstrap_weights_resample_whole_snapshots_per_case():
     w = fitting.bootstrap_weights(st, 50, seed=0)
     assert w.shape == (50, 10)
     assert np.all(w[:, :6].sum(axis=1) == 6) and np.all(w[:, 6:].sum(axis=1) == 4)
+
+
+def test_reliability_is_an_effective_count_of_filter_volumes():
+    keys = pd.DataFrame(
+        {"method": ["eulerian", "eulerian", "lagrangian"], "filter_cells": [1, 5, 5],
+         "filter_dp": [3.0, 15.0, 15.0]}
+    )  # fmt: skip
+    n = fitting.effective_count(keys, np.array([1000.0, 1000.0, 1000.0]), np.full(3, 0.1))
+    # cells / width^3; particles: the cells their solids fill (phi 0.1, 3 d_p cells: 5.16 each)
+    np.testing.assert_allclose(n[:2], [1000.0, 8.0])
+    assert n[2] == pytest.approx(1000 / (0.1 * 27 / (np.pi / 6)) / 125)
+
+
+def test_too_few_snapshots_are_said_and_one_degree_of_freedom_gets_no_interval():
+    st = fitting.stack({"case": synthetic_tables(4, snapshots=3)["case"]})
+    corr, reps = fitting.correction_table(st, n_boot=50, min_count=10)
+    assert not corr["tau_measured"].any()  # 3 snapshots: no correlation time measurable
+    assert np.all(np.isfinite(corr["ratio_lo"]))  # 3 / (2 * 0.5) - 1 = 2 degrees of freedom
+    st2 = fitting.stack({"case": synthetic_tables(4, snapshots=2)["case"]})
+    corr2, _ = fitting.correction_table(st2, n_boot=50, min_count=10)
+    assert corr2["ratio_lo"].isna().all()  # 1 degree of freedom: none quoted
+
+
+def test_inverse_variance_weighting_favours_the_precise_bins():
+    _, ext, kap = run(5)
+    row = kap.iloc[0]
+    assert row["weighting"] == "inverse variance"
+    assert row["kappa"] != row["kappa_unweighted"]
+    assert abs(row["kappa"] - KAPPA) < 0.3 and abs(row["kappa_unweighted"] - KAPPA) < 0.5

@@ -49,45 +49,72 @@ def test_knn_matches_ckdtree_including_tiny_boxes(n, k):
     assert np.all(np.diff(d, axis=1) >= -1e-15)  # sorted by distance
 
 
-def _reference_tables(s, widths, edges, resolved):
+CONVENTIONS = {
+    "solver": coarsening.Convention(),
+    "solver-trilinear-gas": coarsening.Convention(interpolation="trilinear"),
+    "solver-trilinear-filtered": coarsening.Convention(filtered_interpolation="trilinear"),
+    "recomputed": coarsening.Convention(resolved_force="recomputed"),
+    "recomputed-trilinear": coarsening.Convention(resolved_force="recomputed", mapping="trilinear"),
+    "model-A": coarsening.Convention(solver_form="A", interpolation="trilinear"),
+}
+
+
+def _reference_tables(s, widths, edges, conv):
+    st_ = coarsening.grid_state(s, conv)
     return pd.concat(
-        [
-            binning.bin_samples(coarsening.lagrangian(s, w, resolved=resolved), edges, 3.0)
-            for w in widths
-        ],
+        [binning.bin_samples(coarsening.lagrangian(s, w, state=st_), edges, 3.0) for w in widths],
         ignore_index=True,
     )
 
 
-@pytest.mark.parametrize("resolved", ["trilinear", "cell"])
-def test_fast_lagrangian_matches_reference_and_parcel_one_is_lagrangian(resolved):
+@pytest.mark.parametrize("name", sorted(CONVENTIONS))
+def test_fast_lagrangian_matches_reference_and_parcel_one_is_lagrangian(name):
+    conv = CONVENTIONS[name]
     s = random_snapshot(seed=11, shape=(6, 5, 8), n=1500)
     edges = binning.bin_edges(0.02, 0.64)
-    fast = coarsening.lagrangian_tables(s, [1, 3, 5], edges, parcel_sizes=(1, 8), resolved=resolved)
+    st_ = coarsening.grid_state(s, conv)
+    fast = coarsening.lagrangian_tables(s, [1, 3, 5], edges, parcel_sizes=(1, 8), state=st_)
     lag = fast[fast["method"] == "lagrangian"].sort_values(binning.KEYS).reset_index(drop=True)
-    ref = _reference_tables(s, [1, 3, 5], edges, resolved).sort_values(binning.KEYS)
+    ref = _reference_tables(s, [1, 3, 5], edges, conv).sort_values(binning.KEYS)
     ref = ref.reset_index(drop=True)
     for col in binning.SUMS:
         np.testing.assert_allclose(
-            lag[col], ref[col], rtol=1e-11, atol=1e-11 * ref[col].abs().max()
+            lag[col], ref[col], rtol=1e-11, atol=1e-11 * ref[col].abs().max(), err_msg=col
         )
     p1 = fast[(fast["method"] == "parcel") & (fast["n_p"] == 1)].sort_values(binning.KEYS)
     assert np.array_equal(p1[binning.SUMS].to_numpy(), lag[binning.SUMS].to_numpy())
 
 
-@pytest.mark.parametrize(("n_p", "width"), [(8, 3), (27, 5), (8, 1)])
-def test_parcels_match_a_brute_force_reference(n_p, width):
+def _gather(f, x, spacing, scheme):
+    """One point, written out: the containing cell, or the 8 trilinear neighbours."""
+    shape = f.shape[:3]
+    if scheme == "cell":
+        i = np.floor(x / spacing).astype(int) % shape
+        return f[i[0], i[1], i[2]]
+    u = x / spacing - 0.5
+    base = np.floor(u).astype(int)
+    t = u - base
+    out = 0.0
+    for c in np.ndindex(2, 2, 2):
+        w = np.prod([t[m] if c[m] else 1 - t[m] for m in range(3)])
+        out = out + w * f[tuple((base[m] + c[m]) % shape[m] for m in range(3))]
+    return out
+
+
+@pytest.mark.parametrize(
+    ("n_p", "width", "name"), [(8, 3, "solver"), (27, 5, "model-A"), (8, 1, "solver")]
+)
+def test_parcels_match_a_brute_force_reference(n_p, width, name):
     """Eq. 16 written out with cKDTree neighbours and explicit unwrapping."""
+    conv = CONVENTIONS[name]
     s = random_snapshot(seed=12, shape=(5, 5, 6), n=800)
     axis = 2
     edges = binning.bin_edges(0.02, 0.64)
-    fast = coarsening.lagrangian_tables(
-        s, [width], edges, parcel_sizes=(n_p,), resolved="trilinear"
-    )
-    fast = fast[fast["method"] == "parcel"].sort_values("phi_lo").reset_index(drop=True)
+    st_ = coarsening.grid_state(s, conv)
+    fast = coarsening.lagrangian_tables(s, [width], edges, parcel_sizes=(n_p,), state=st_)
+    fast = fast[fast["method"] == "parcel"].sort_values(["form", "phi_lo"]).reset_index(drop=True)
     L, vp = s.lengths, s.particle_volume
-    st_ = coarsening.grid_state(s)
-    a = coarsening.resolved_force(s, st_, axis, "trilinear")
+    a = coarsening.resolved_particle_force(s, st_, axis)
     _, nbr = cKDTree(s.x, boxsize=L).query(s.x, k=n_p)
     rel = s.x[nbr] - s.x[:, None, :]
     rel -= L * np.round(rel / L)
@@ -96,18 +123,24 @@ def test_parcels_match_a_brute_force_reference(n_p, width):
     _, ug_f = filtering.favre_filter(1 - st_.phi, st_.u_g, width)
     phi_f = filtering.box_filter(st_.phi, width)
     dpf = filtering.box_filter(st_.grad_p[..., axis], width)
-    ug_c = filtering.interpolate(ug_f, centre, s.spacing)
-    force = a[nbr].mean(axis=1) + vp * filtering.interpolate(dpf, centre, s.spacing)
+    ug_c = np.array([_gather(ug_f, c, s.spacing, conv.gather_u) for c in centre])
+    phi_c = np.array([_gather(phi_f, c, s.spacing, conv.gather_phi) for c in centre])
+    force = a[nbr].mean(axis=1)
+    if conv.pressure_terms:
+        force = force + vp * np.array([_gather(dpf, c, s.spacing, conv.gather_u) for c in centre])
     slip = ug_c - vbar
     from coarsedrag import physics
 
-    phi_c = filtering.interpolate(phi_f, centre, s.spacing)
     beta = physics.wen_yu_beta_particle(phi_c, np.linalg.norm(slip, axis=1), s.d_p, 1.3, 1.8e-5)
-    samples = coarsening.Samples("parcel", width, n_p, phi_c, {"z": force}, {"z": slip[:, 2]}, beta)
-    ref = binning.bin_samples(samples, edges, 3.0).sort_values("phi_lo").reset_index(drop=True)
+    betas = {"A": beta, "B": beta / (1 - phi_c)}
+    samples = coarsening.Samples(
+        "parcel", width, n_p, phi_c, {"z": force}, {"z": slip[:, 2]}, betas
+    )
+    ref = binning.bin_samples(samples, edges, 3.0)
+    ref = ref.sort_values(["form", "phi_lo"]).reset_index(drop=True)
     for col in binning.SUMS:
         np.testing.assert_allclose(
-            fast[col], ref[col], rtol=1e-10, atol=1e-10 * ref[col].abs().max()
+            fast[col], ref[col], rtol=1e-10, atol=1e-10 * ref[col].abs().max(), err_msg=col
         )
 
 
@@ -116,8 +149,8 @@ def test_seed_subset_is_an_unbiased_sample():
     edges = binning.bin_edges(0.64, 0.64)  # one bin: the global ratio
     full = coarsening.lagrangian_tables(s, [3], edges, parcel_sizes=(8,))
     part = coarsening.lagrangian_tables(s, [3], edges, parcel_sizes=(8,), seed_fraction=0.3, seed=1)
-    f = binning.corrections(full[full["method"] == "parcel"])
-    p = binning.corrections(part[part["method"] == "parcel"])
+    f = binning.corrections(full[(full["method"] == "parcel") & (full["form"] == "B")])
+    p = binning.corrections(part[(part["method"] == "parcel") & (part["form"] == "B")])
     assert int(p["count"].sum() + p["n_empty"].sum()) == 900
     assert p["ratio"].iloc[0] == pytest.approx(f["ratio"].iloc[0], rel=0.05)
 
@@ -137,6 +170,7 @@ def test_tables_invariant_under_periodic_shift_of_the_snapshot(seed, shift):
     t.p_g = np.roll(s.p_g, shift, axis=(0, 1, 2))
     t.x = np.mod(s.x + np.asarray(shift) * s.spacing, s.lengths)
     t.v = s.v
+    t.f_drag = s.f_drag  # the same particles felt the same drag
     b = coarsening.lagrangian_tables(t, [3], edges, parcel_sizes=(8,))
     ka, kb = a.sort_values(binning.KEYS), b.sort_values(binning.KEYS)
     assert np.array_equal(ka["count"].to_numpy(), kb["count"].to_numpy())
@@ -144,13 +178,14 @@ def test_tables_invariant_under_periodic_shift_of_the_snapshot(seed, shift):
     assert np.all(np.isfinite(ka[binning.SUMS].to_numpy()))
 
 
-def _lagrangian_brute_force(s, width, a=2):
-    """Eq. 15 with every filtered value summed directly over its box and interpolated by an
-    explicit trilinear loop: no library filter or interpolation involved."""
+def _lagrangian_brute_force(s, width, model_a, a=2):
+    """Eq. 15 with every filtered value summed directly over its box and gathered by explicit
+    loops: the solver's f_drag as the resolved force; model B (DPMFoam): the filtered values
+    of the particle's cell, no pressure term; model A (CFDEM, trilinear gas): trilinear gas
+    values, phi of the cell, -V_p dp|i + V_p d<p>|i. No library filter or gather involved."""
     nx, ny, nz = s.shape
     h = width // 2
-    st_ = coarsening.grid_state(s)  # mapped phi (its own tests check it) and the resolved state
-    phi, ug, p = st_.phi, st_.u_g, s.p_g
+    phi, ug, p = s.phi, s.u_g, s.p_g
 
     def box_mean(f, i, j, k):
         acc = 0.0
@@ -171,45 +206,40 @@ def _lagrangian_brute_force(s, width, a=2):
                 p_f[i, j, k] = box_mean(p, i, j, k)
     dpf = (np.roll(p_f, -1, axis=a) - np.roll(p_f, 1, axis=a)) / (2 * s.spacing[a])
     dp = (np.roll(p, -1, axis=a) - np.roll(p, 1, axis=a)) / (2 * s.spacing[a])
-
-    def trilinear(f, x):
-        u = x / s.spacing - 0.5
-        base = np.floor(u).astype(int)
-        t = u - base
-        out = 0.0
-        for c in np.ndindex(2, 2, 2):
-            w = np.prod([t[m] if c[m] else 1 - t[m] for m in range(3)])
-            out = out + w * f[(base[0] + c[0]) % nx, (base[1] + c[1]) % ny, (base[2] + c[2]) % nz]
-        return out
-
     from coarsedrag import physics
 
+    scheme = "trilinear" if model_a else "cell"
     vp = s.particle_volume
     force, slip, phis, beta_model = [], [], [], []
-    for xi, vi in zip(s.x, s.v, strict=True):
-        ug_i, phi_i, dp_i = trilinear(ug, xi), trilinear(phi, xi), trilinear(dp, xi)
-        rel = ug_i - vi
-        beta_i = physics.wen_yu_beta_particle(phi_i, np.linalg.norm(rel), s.d_p, 1.3, 1.8e-5)
-        ugf_i, phif_i, dpf_i = trilinear(ug_f, xi), trilinear(phi_f, xi), trilinear(dpf, xi)
-        force.append(beta_i * rel[a] - vp * dp_i + vp * dpf_i)
+    for xi, vi, fi in zip(s.x, s.v, s.f_drag, strict=True):
+        ugf_i, phif_i = _gather(ug_f, xi, s.spacing, scheme), _gather(phi_f, xi, s.spacing, "cell")
+        f = fi[a]
+        if model_a:
+            f += -vp * _gather(dp, xi, s.spacing, scheme) + vp * _gather(dpf, xi, s.spacing, scheme)
+        force.append(f)
         slip.append(ugf_i[a] - vi[a])
         phis.append(phif_i)
         beta_model.append(
             physics.wen_yu_beta_particle(phif_i, np.linalg.norm(ugf_i - vi), s.d_p, 1.3, 1.8e-5)
         )
-    return np.array(phis), np.array(force), np.array(slip), np.array(beta_model)
+    phis, beta_model = np.array(phis), np.array(beta_model)
+    return phis, np.array(force), np.array(slip), {"A": beta_model, "B": beta_model / (1 - phis)}
 
 
 @pytest.mark.parametrize("width", [1, 3, 5])
-def test_lagrangian_matches_an_independent_brute_force(width):
+@pytest.mark.parametrize("model_a", [False, True])
+def test_lagrangian_matches_an_independent_brute_force(width, model_a):
     s = random_snapshot(seed=21, shape=(5, 6, 5), n=150)
     edges = binning.bin_edges(0.02, 0.64)
-    phi, force, slip, beta = _lagrangian_brute_force(s, width)
+    phi, force, slip, beta = _lagrangian_brute_force(s, width, model_a)
     samples = coarsening.Samples("lagrangian", width, 1, phi, {"z": force}, {"z": slip}, beta)
-    ref = binning.bin_samples(samples, edges, 3.0).sort_values("phi_lo").reset_index(drop=True)
-    fast = coarsening.lagrangian_tables(s, [width], edges, resolved="trilinear")
-    fast = fast[fast["method"] == "lagrangian"].sort_values("phi_lo").reset_index(drop=True)
+    keys = ["form", "phi_lo"]
+    ref = binning.bin_samples(samples, edges, 3.0).sort_values(keys).reset_index(drop=True)
+    conv = CONVENTIONS["model-A" if model_a else "solver"]
+    st_ = coarsening.grid_state(s, conv)
+    fast = coarsening.lagrangian_tables(s, [width], edges, state=st_)
+    fast = fast[fast["method"] == "lagrangian"].sort_values(keys).reset_index(drop=True)
     for col in binning.SUMS:
         np.testing.assert_allclose(
-            fast[col], ref[col], rtol=1e-10, atol=1e-10 * ref[col].abs().max()
+            fast[col], ref[col], rtol=1e-10, atol=1e-10 * ref[col].abs().max(), err_msg=col
         )

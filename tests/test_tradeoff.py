@@ -23,8 +23,8 @@ SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 def test_derived_variants_are_valid_for_every_scene(scene):
     cfg = config.validate(config.load(scene))
     kinds = tradeoff.variants(cfg)  # validates each
-    assert {"soft", "small_box", "coarse_grid", "seeds", "trilinear"} <= set(kinds)
-    assert kinds["seeds"] == kinds["trilinear"] == "filter" and kinds["soft"] == "run"
+    assert {"soft", "small_box", "coarse_grid", "seeds", "recomputed"} <= set(kinds)
+    assert kinds["seeds"] == kinds["recomputed"] == "filter" and kinds["soft"] == "run"
     small = tradeoff.variant_config(cfg, "small_box")
     assert all(
         a < b for a, b in zip(small["domain"]["size_dp"], cfg["domain"]["size_dp"], strict=True)
@@ -187,7 +187,7 @@ def test_tradeoff_target_on_the_demo_box(tmp_path):
         "coarse_grid",
         "few_snapshots",
         "seeds",
-        "trilinear",
+        "recomputed",
     ]
     assert (table["solver_cpu_s"] > 0).all() and (table["post_cpu_s"] > 0).all()
     ref = table.loc["reference"]

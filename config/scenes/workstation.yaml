@@ -1,5 +1,7 @@
-# A study a workstation finishes over a weekend: the three particle sizes at <phi> = 0.1,
-# in a box a tenth of the paper's length.
+# The three particle sizes at <phi> = 0.1 in a box a fifth of the paper's edge (48 d_p:
+# 0.74 v_t^2/g across at 75 um, far less at 150 and 300 um, so the clusters are box-limited).
+# DPMFoam on 2 cores: about 350 wall-hours (`coarsedrag cost workstation`), not a weekend.
+# Filters up to a third of the lateral box (5 cells), as a closure scene must keep.
 scene: workstation
 purpose: closure
 cases:
@@ -16,5 +18,5 @@ schedule:
 solver:
   tasks: 2
 analysis:
-  filter_cells: [3, 5, 7, 9, 11, 13]
+  filter_cells: [1, 3, 5]
   parcel_sizes: [1, 8, 27, 64, 125]

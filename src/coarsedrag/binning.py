@@ -10,6 +10,10 @@ keys is a sum, so tables of snapshots, cases and cluster jobs combine by
   force sums (where it is well defined), left out of ``sum_num``/``sum_den``
   (the coefficient ``force/slip`` is not);
 * a sample with ``phi_f`` at or above the last edge goes to the last bin.
+
+Every sample is normalised by Wen & Yu in both forms (key ``form``: ``A``, the paper's
+eps^-1.65; ``B``, OpenFOAM's eps^-2.65): one set of rows each, the numerator sums equal.
+``sum_ratio`` is the sum of the per-sample ratios (the authors' mean-of-ratios estimator).
 """
 
 from __future__ import annotations
@@ -21,7 +25,7 @@ import pandas as pd
 
 from .coarsening import Samples
 
-KEYS = ["method", "direction", "filter_cells", "filter_dp", "n_p", "phi_lo", "phi_hi"]
+KEYS = ["method", "form", "direction", "filter_cells", "filter_dp", "n_p", "phi_lo", "phi_hi"]
 SUMS = [
     "count",
     "n_used",
@@ -38,6 +42,7 @@ SUMS = [
     "sum_force2",
     "sum_model_force2",
     "sum_force_model",
+    "sum_ratio",
 ]
 PHI_EMPTY = 1e-10
 
@@ -59,47 +64,53 @@ def bin_samples(
     empty = phi < PHI_EMPTY
     b = np.clip(np.searchsorted(edges, phi, side="right") - 1, 0, nb - 1)
     rows = []
-    for d, force in samples.force.items():
-        slip = samples.slip[d]
-        model_force = samples.beta_model * slip
-        small = (np.abs(slip) < min_slip) & ~empty
-        used = ~empty & ~small
-        with np.errstate(divide="ignore", invalid="ignore"):
-            num = np.where(used, force / np.where(used, slip, 1.0), 0.0)
-        den = np.where(used, samples.beta_model, 0.0)
-        live = ~empty
-        f = np.where(live, force, 0.0)
-        mf = np.where(live, model_force, 0.0)
+    for form, beta_model in samples.beta_model.items():
+        for d, force in samples.force.items():
+            slip = samples.slip[d]
+            model_force = beta_model * slip
+            small = (np.abs(slip) < min_slip) & ~empty
+            used = ~empty & ~small
+            with np.errstate(divide="ignore", invalid="ignore"):
+                num = np.where(used, force / np.where(used, slip, 1.0), 0.0)
+                ratio = np.where(used, num / np.where(used, beta_model, 1.0), 0.0)
+            den = np.where(used, beta_model, 0.0)
+            live = ~empty
+            f = np.where(live, force, 0.0)
+            mf = np.where(live, model_force, 0.0)
 
-        def s(values: np.ndarray, bins: np.ndarray = b) -> np.ndarray:
-            return np.bincount(bins, weights=values, minlength=nb)
+            def s(values: np.ndarray, bins: np.ndarray = b) -> np.ndarray:
+                return np.bincount(bins, weights=values, minlength=nb)
 
-        table = {
-            "count": s(live.astype(float)),
-            "n_used": s(used.astype(float)),
-            "n_small_slip": s(small.astype(float)),
-            "n_empty": s(empty.astype(float)),
-            "sum_phi": s(np.where(live, phi, 0.0)),
-            "sum_num": s(num),
-            "sum_den": s(den),
-            "sum_num2": s(num * num),
-            "sum_den2": s(den * den),
-            "sum_numden": s(num * den),
-            "sum_force": s(f),
-            "sum_model_force": s(mf),
-            "sum_force2": s(f * f),
-            "sum_model_force2": s(mf * mf),
-            "sum_force_model": s(f * mf),
-        }
-        frame = pd.DataFrame(table)
-        frame.insert(0, "phi_hi", edges[1:])
-        frame.insert(0, "phi_lo", edges[:-1])
-        frame.insert(0, "n_p", samples.n_p)
-        frame.insert(0, "filter_dp", samples.filter_cells * cell_dp)
-        frame.insert(0, "filter_cells", samples.filter_cells)
-        frame.insert(0, "direction", d)
-        frame.insert(0, "method", samples.method)
-        rows.append(frame)
+            table = {
+                "count": s(live.astype(float)),
+                "n_used": s(used.astype(float)),
+                "n_small_slip": s(small.astype(float)),
+                "n_empty": s(empty.astype(float)),
+                "sum_phi": s(np.where(live, phi, 0.0)),
+                "sum_num": s(num),
+                "sum_den": s(den),
+                "sum_num2": s(num * num),
+                "sum_den2": s(den * den),
+                "sum_numden": s(num * den),
+                "sum_force": s(f),
+                "sum_model_force": s(mf),
+                "sum_force2": s(f * f),
+                "sum_model_force2": s(mf * mf),
+                "sum_force_model": s(f * mf),
+                "sum_ratio": s(ratio),
+            }
+            rows.append(
+                _with_keys(
+                    pd.DataFrame(table),
+                    method=samples.method,
+                    form=form,
+                    direction=d,
+                    filter_cells=samples.filter_cells,
+                    cell_dp=cell_dp,
+                    n_p=samples.n_p,
+                    edges=edges,
+                )
+            )
     out = pd.concat(rows, ignore_index=True)
     for c in ("count", "n_used", "n_small_slip", "n_empty"):
         out[c] = out[c].round().astype(np.int64)
@@ -116,18 +127,50 @@ def combine(tables: Iterable[pd.DataFrame]) -> pd.DataFrame:
 
 
 def corrections(table: pd.DataFrame, min_count: int = 1) -> pd.DataFrame:
-    """Normalised corrections of each bin: ``ratio`` = sum_num / sum_den (the paper's), and
-    ``force_ratio`` = sum_force / sum_model_force; ``reliable`` is False for bins with fewer
-    than ``min_count`` used samples (plot them greyed, or not at all)."""
+    """Normalised corrections of each bin without intervals (``fitting`` adds those):
+    ``ratio`` = ``force_ratio`` = sum_force / sum_model_force (the primary estimator),
+    ``coefficient_ratio`` = sum_num / sum_den (the paper's), ``mean_ratio`` = sum_ratio /
+    n_used (the authors'); ``reliable`` is False for bins with fewer than ``min_count`` used
+    samples."""
     out = table.copy()
     with np.errstate(divide="ignore", invalid="ignore"):
-        out["ratio"] = np.where(out["sum_den"] > 0, out["sum_num"] / out["sum_den"], np.nan)
+        out["coefficient_ratio"] = np.where(
+            out["sum_den"] > 0, out["sum_num"] / out["sum_den"], np.nan
+        )
         out["force_ratio"] = np.where(
             out["sum_model_force"] != 0, out["sum_force"] / out["sum_model_force"], np.nan
         )
+        out["mean_ratio"] = np.where(out["n_used"] > 0, out["sum_ratio"] / out["n_used"], np.nan)
+        out["ratio"] = out["force_ratio"]
         out["phi_mean"] = np.where(out["count"] > 0, out["sum_phi"] / out["count"], np.nan)
     out["reliable"] = out["n_used"] >= min_count
     return out
+
+
+def _with_keys(
+    frame: pd.DataFrame,
+    *,
+    method: str,
+    form: str,
+    direction: str,
+    filter_cells: int,
+    cell_dp: float,
+    n_p: int,
+    edges: np.ndarray,
+) -> pd.DataFrame:
+    keys = pd.DataFrame(
+        {
+            "method": method,
+            "form": form,
+            "direction": direction,
+            "filter_cells": filter_cells,
+            "filter_dp": filter_cells * cell_dp,
+            "n_p": n_p,
+            "phi_lo": edges[:-1],
+            "phi_hi": edges[1:],
+        }
+    )
+    return pd.concat([keys, frame.reset_index(drop=True)], axis=1)
 
 
 def table_from_sums(
@@ -139,20 +182,19 @@ def table_from_sums(
     cell_dp: float,
     n_p: int,
     edges: np.ndarray,
+    form: str,
 ) -> pd.DataFrame:
     """The additive table from per-bin sums (nb, len(SUMS)) in the order of ``SUMS``."""
     frame = pd.DataFrame(np.asarray(sums, dtype=np.float64), columns=SUMS)
     for c in ("count", "n_used", "n_small_slip", "n_empty"):
         frame[c] = frame[c].round().astype(np.int64)
-    keys = pd.DataFrame(
-        {
-            "method": method,
-            "direction": direction,
-            "filter_cells": filter_cells,
-            "filter_dp": filter_cells * cell_dp,
-            "n_p": n_p,
-            "phi_lo": edges[:-1],
-            "phi_hi": edges[1:],
-        }
+    return _with_keys(
+        frame,
+        method=method,
+        form=form,
+        direction=direction,
+        filter_cells=filter_cells,
+        cell_dp=cell_dp,
+        n_p=n_p,
+        edges=edges,
     )
-    return pd.concat([keys, frame], axis=1)

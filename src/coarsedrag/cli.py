@@ -58,7 +58,10 @@ def _filter(args: argparse.Namespace) -> int:
     edges = binning.bin_edges(args.bin_width, args.bin_max)
     cell_dp = float(s.spacing[0] / s.d_p)
     t0 = time.perf_counter()
-    state = coarsening.grid_state(s, args.mapping)
+    conv = coarsening.convention_for(
+        s, args.resolved_force, mapping=args.mapping, filtered_interpolation=args.filtered
+    )
+    state = coarsening.grid_state(s, conv)
     tables = []
     for w in args.widths:
         samples = coarsening.eulerian(s, w, tuple(args.directions), state=state)
@@ -79,7 +82,6 @@ def _filter(args: argparse.Namespace) -> int:
             directions=tuple(args.directions),
             parcel_sizes=tuple(args.parcel_sizes),
             state=state,
-            resolved=args.resolved,
             min_slip=args.min_slip,
             seed_fraction=args.seed_fraction,
             seed=args.seed,
@@ -162,12 +164,20 @@ def main(argv: list[str] | None = None) -> int:
     )
     f.add_argument("--parcel-sizes", type=int, nargs="*", default=[1, 8, 27])
     f.add_argument("--directions", nargs="+", default=["z"], choices=["x", "y", "z"])
-    f.add_argument("--mapping", default="kernel", choices=["kernel", "trilinear"])
     f.add_argument(
-        "--resolved",
-        default="cell",
-        choices=["cell", "trilinear"],
-        help="interpolation of resolved gas values at particles (the solver's)",
+        "--resolved-force",
+        default="solver",
+        choices=["solver", "recomputed"],
+        help="solver: the drag the solver applied (f_drag); recomputed: the authors' convention",
+    )
+    f.add_argument(
+        "--mapping", default="kernel", choices=["kernel", "trilinear"], help="for recomputed"
+    )
+    f.add_argument(
+        "--filtered",
+        default="consistent",
+        choices=["consistent", "trilinear"],
+        help="filtered values at particles: as the resolved ones (consistent) or trilinear",
     )
     f.add_argument("--bin-width", type=float, default=0.02)
     f.add_argument("--bin-max", type=float, default=0.64)

@@ -6,13 +6,20 @@
   ``sqrt(2 tau_int)``, tau_int being the integrated autocorrelation time of the run's
   global force-ratio series (snapshots are correlated in time), and the interval is
   ``estimate +- t_nu sd`` with the Student quantile for the ``n / (2 tau_int) - 1``
-  effectively independent snapshots. (A plain or moving-block percentile bootstrap
-  covers far less often than it claims with the 10-20 correlated snapshots of a run:
-  the coverage test in tests/test_fitting.py measures this.)
+  effectively independent snapshots. tau_int is measured per bin (never below the
+  global one); with fewer than 4 snapshots a case has no measurable correlation time,
+  which ``tau_measured`` says; below 2 degrees of freedom no interval is quoted.
 * **Extrapolation.** Per phi_f bin, a straight line through the three largest filter
   widths against ``1 / (Delta_f/d_p - 3)``; its intercept is the Delta_f -> infinity value.
-* **kappa.** Least squares of ``1 - kappa h(phi_f)`` (Parmentier et al. 2012) to the
-  intercepts of the reliable bins: ``kappa = sum h (1 - I) / sum h^2``.
+* **kappa.** Weighted least squares of ``1 - kappa h(phi_f)`` (Parmentier et al. 2012) to
+  the intercepts of the reliable bins, each weighted by its inverse variance:
+  ``kappa = sum w h (1 - I) / sum w h^2``; the unweighted fit is kept as a sensitivity.
+* **Estimators.** ``force_ratio`` (sum F / sum beta_WY w~, primary: defined where a
+  sample's filtered slip changes sign), ``coefficient_ratio`` (sum (F/w~) / sum beta_WY,
+  the paper's) and ``mean_ratio`` (mean of per-sample ratios, the authors' code).
+* **Reliability.** A bin is reliable when its samples fill at least ``min_count``
+  independent filter volumes (:func:`effective_count`), not by its raw sample count:
+  neighbouring cells of one filter are the same filter box shifted by a cell.
 """
 
 from __future__ import annotations
@@ -28,6 +35,7 @@ from .binning import KEYS
 
 EXTRAPOLATION_COLUMNS = [
     "method",
+    "form",
     "direction",
     "n_p",
     "phi_lo",
@@ -37,23 +45,39 @@ EXTRAPOLATION_COLUMNS = [
     "slope",
     "intercept_lo",
     "intercept_hi",
-    "fit_se",
+    "intercept_sd",
+    "tau_int",
     "widths_dp",
     "reliable",
     "_rows",
 ]
 KAPPA_COLUMNS = [
     "method",
+    "form",
     "direction",
     "n_p",
     "kappa",
     "kappa_lo",
     "kappa_hi",
+    "kappa_unweighted",
+    "weighting",
     "n_bins",
     "phi_max",
     "rms_residual",
 ]
-RATIO_SUMS = ("sum_num", "sum_den", "n_used", "count", "sum_phi", "sum_force", "sum_model_force")
+RATIO_SUMS = (
+    "sum_num",
+    "sum_den",
+    "n_used",
+    "count",
+    "sum_phi",
+    "sum_force",
+    "sum_model_force",
+    "sum_ratio",
+)
+ESTIMATORS = ("force_ratio", "coefficient_ratio", "mean_ratio")
+MIN_SNAPSHOTS_FOR_TAU = 4  # fewer: no correlation time can be measured (said so, not hidden)
+MIN_DOF = 2.0  # no interval is quoted with fewer effective degrees of freedom
 
 
 @dataclass
@@ -74,6 +98,12 @@ def stack(tables: Mapping[str, Sequence[pd.DataFrame]]) -> Stack:
     frames, case_ids = [], []
     for ci, (_, snaps) in enumerate(sorted(tables.items())):
         for t in snaps:
+            t = t.copy()
+            if "form" not in t:
+                t["form"] = "A"
+            for name in RATIO_SUMS:
+                if name not in t:
+                    t[name] = 0.0
             frames.append(t.set_index(KEYS)[list(RATIO_SUMS)])
             case_ids.append(ci)
     if not frames:
@@ -120,33 +150,66 @@ def correlation_time(st: Stack) -> float:
     return longest
 
 
+def row_correlation_times(st: Stack, estimator: str = "force_ratio") -> np.ndarray:
+    """Per row (bin), the largest over cases of the integrated autocorrelation time of the
+    row's per-snapshot estimator series, never below the global one (:func:`correlation_time`):
+    a bin inside clusters can stay correlated longer than the box-wide force balance."""
+    floor = correlation_time(st)
+    per = ratios_per_snapshot(st, estimator)  # (rows, snapshots)
+    tau = np.full(per.shape[0], floor)
+    for c in np.unique(st.case_of_snapshot):
+        cols = np.flatnonzero(st.case_of_snapshot == c)
+        if cols.size < MIN_SNAPSHOTS_FOR_TAU:
+            continue
+        for r in range(per.shape[0]):
+            series = per[r, cols]
+            series = series[np.isfinite(series)]
+            if series.size >= MIN_SNAPSHOTS_FOR_TAU:
+                tau[r] = max(tau[r], integrated_autocorrelation_time(series))
+    return tau
+
+
+def tau_measured(st: Stack) -> bool:
+    """Whether every case has enough snapshots for a correlation time to be measured."""
+    counts = np.bincount(st.case_of_snapshot)
+    return bool(np.all(counts[counts > 0] >= MIN_SNAPSHOTS_FOR_TAU))
+
+
 @dataclass(frozen=True)
 class Interval:
-    """How replicate spreads become intervals: est +- t sd sqrt(2 tau)."""
+    """How replicate spreads become intervals: est +- t sd sqrt(2 tau), Student t with
+    n / (2 tau) - 1 effective degrees of freedom; below ``MIN_DOF`` no interval (NaN).
+    ``tau`` may be one value or one per row."""
 
-    tau: float
+    tau: float | np.ndarray
     n_snapshots: int
     level: float = 0.95
 
     @property
-    def inflation(self) -> float:
-        return float(np.sqrt(2.0 * self.tau))
+    def inflation(self) -> np.ndarray:
+        return np.sqrt(2.0 * np.asarray(self.tau, dtype=float))
 
     @property
-    def dof(self) -> float:
-        return max(1.0, self.n_snapshots / (2.0 * self.tau) - 1.0)
+    def dof(self) -> np.ndarray:
+        return self.n_snapshots / (2.0 * np.asarray(self.tau, dtype=float)) - 1.0
 
     @property
-    def t(self) -> float:
+    def t(self) -> np.ndarray:
         from scipy import stats
 
-        return float(stats.t.ppf(0.5 + self.level / 2.0, self.dof))
+        dof = self.dof
+        return np.where(
+            dof >= MIN_DOF, stats.t.ppf(0.5 + self.level / 2.0, np.maximum(dof, MIN_DOF)), np.nan
+        )
+
+    def sd(self, replicates: np.ndarray) -> np.ndarray:
+        """The inflated standard deviation of the replicates along the last axis."""
+        with np.errstate(all="ignore"):
+            return self.inflation * np.nanstd(replicates, axis=-1, ddof=1)
 
     def bounds(self, estimate: np.ndarray, replicates: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(lo, hi) from the estimate and replicates along the last axis."""
-        with np.errstate(all="ignore"):
-            sd = np.nanstd(replicates, axis=-1, ddof=1)
-        half = self.t * self.inflation * sd
+        half = self.t * self.sd(replicates)
         return estimate - half, estimate + half
 
 
@@ -173,38 +236,76 @@ def ratios(st: Stack, weights: np.ndarray | None = None) -> dict[str, np.ndarray
 
     num, den = tot("sum_num"), tot("sum_den")
     f, m = tot("sum_force"), tot("sum_model_force")
+    used = tot("n_used")
     with np.errstate(divide="ignore", invalid="ignore"):
         return {
-            "ratio": np.where(den > 0, num / np.where(den > 0, den, 1), np.nan),
+            "coefficient_ratio": np.where(den > 0, num / np.where(den > 0, den, 1), np.nan),
             "force_ratio": np.where(m != 0, f / np.where(m != 0, m, 1), np.nan),
-            "n_used": tot("n_used"),
+            "mean_ratio": np.where(used > 0, tot("sum_ratio") / np.maximum(used, 1), np.nan),
+            "n_used": used,
+            "count": tot("count"),
             "phi_mean": np.where(
                 tot("count") > 0, tot("sum_phi") / np.maximum(tot("count"), 1), np.nan
             ),
         }
 
 
+def ratios_per_snapshot(st: Stack, estimator: str = "force_ratio") -> np.ndarray:
+    """(rows, snapshots): each snapshot's own bin value."""
+    return ratios(st, np.eye(st.n_snapshots))[estimator]
+
+
+def effective_count(keys: pd.DataFrame, count: np.ndarray, phi_mean: np.ndarray) -> np.ndarray:
+    """A bin's samples as a number of independent filter volumes: cells / width^3 for the
+    Eulerian method; for particle samples the cells their solids fill, count V_p /
+    (phi_f V_cell), / width^3."""
+    w3 = keys["filter_cells"].to_numpy(float) ** 3
+    cell_dp = keys["filter_dp"].to_numpy(float) / keys["filter_cells"].to_numpy(float)
+    cells = np.asarray(count, dtype=float)
+    particles = keys["method"].to_numpy() != "eulerian"
+    with np.errstate(divide="ignore", invalid="ignore"):
+        per_cell = np.where(phi_mean > 0, phi_mean * cell_dp**3 / (np.pi / 6.0), np.inf)
+    cells = np.where(particles, cells / per_cell, cells)
+    return cells / w3
+
+
 def correction_table(
-    st: Stack, *, n_boot: int = 400, level: float = 0.95, min_count: int = 30, seed: int = 0
+    st: Stack,
+    *,
+    n_boot: int = 400,
+    level: float = 0.95,
+    min_count: int = 30,
+    seed: int = 0,
+    estimator: str = "force_ratio",
 ) -> tuple[pd.DataFrame, np.ndarray]:
-    """Per-bin corrections with intervals; also returns the replicate ratios (rows x replicates),
-    which the extrapolation and kappa reuse so that all intervals share the replicates."""
-    interval = Interval(correlation_time(st), st.n_snapshots, level)
+    """Per-bin corrections with intervals; ``ratio`` is the ``estimator``'s value (the others
+    are kept as columns for the sensitivity); ``reliable``: an effective count (independent
+    filter volumes, :func:`effective_count`) of at least ``min_count``. Also returns the
+    replicate ratios (rows x replicates), which the extrapolation and kappa reuse so that
+    all intervals share the replicates."""
+    if estimator not in ESTIMATORS:
+        raise ValueError(f"estimator {estimator!r}: one of {', '.join(ESTIMATORS)}")
+    tau = row_correlation_times(st, estimator)
+    interval = Interval(tau, st.n_snapshots, level)
     w = bootstrap_weights(st, n_boot, seed)
     full = ratios(st)
     reps = ratios(st, w)
-    ci_lo, ci_hi = interval.bounds(full["ratio"], reps["ratio"])
+    ci_lo, ci_hi = interval.bounds(full[estimator], reps[estimator])
     out = st.keys.copy()
-    out["ratio"] = full["ratio"]
+    out["ratio"] = full[estimator]
     out["ratio_lo"] = ci_lo
     out["ratio_hi"] = ci_hi
-    out["force_ratio"] = full["force_ratio"]
+    for name in ESTIMATORS:
+        out[name] = full[name]
     out["phi_mean"] = full["phi_mean"]
     out["n_used"] = full["n_used"].astype(np.int64)
-    out["reliable"] = out["n_used"] >= min_count
-    out["tau_int"] = interval.tau
+    out["n_effective"] = effective_count(st.keys, full["count"], full["phi_mean"])
+    out["reliable"] = out["n_effective"] >= min_count
+    out["tau_int"] = tau
+    out["tau_measured"] = tau_measured(st)
     out["snapshots"] = st.n_snapshots
-    return out, reps["ratio"]
+    out["estimator"] = estimator
+    return out, reps[estimator]
 
 
 def inverse_width(filter_dp: np.ndarray) -> np.ndarray:
@@ -212,16 +313,21 @@ def inverse_width(filter_dp: np.ndarray) -> np.ndarray:
     return 1.0 / (np.asarray(filter_dp, dtype=float) - 3.0)
 
 
-def interval_of(corr: pd.DataFrame, level: float) -> Interval:
-    return Interval(float(corr["tau_int"].iloc[0]), int(corr["snapshots"].iloc[0]), level)
+def interval_of(corr: pd.DataFrame, level: float, rows=None) -> Interval:
+    """The interval rule of ``rows`` of ``corr`` (all rows: the largest correlation time)."""
+    tau = corr["tau_int"] if rows is None else corr.loc[list(rows), "tau_int"]
+    return Interval(float(np.max(tau)), int(corr["snapshots"].iloc[0]), level)
 
 
 def extrapolate(corr: pd.DataFrame, reps: np.ndarray, level: float = 0.95) -> pd.DataFrame:
-    """Delta_f -> infinity intercept per (method, direction, n_p, bin) from the three largest
-    widths, with the interval of the intercept (replicates ``reps`` row-aligned with corr)."""
-    interval = interval_of(corr, level)
+    """Delta_f -> infinity intercept per (method, form, direction, n_p, bin) from the three
+    largest widths, with the interval of the intercept (replicates ``reps`` row-aligned with
+    corr; the correlation time the largest of the three rows'). No standard error of the
+    line itself is quoted: three points and two parameters leave one degree of freedom."""
     rows = []
-    group_keys = ["method", "direction", "n_p", "phi_lo", "phi_hi"]
+    group_keys = ["method", "form", "direction", "n_p", "phi_lo", "phi_hi"]
+    if "form" not in corr:
+        corr = corr.assign(form="A")
     for key, g in corr.groupby(group_keys, sort=True):
         g = g.sort_values("filter_dp")
         if len(g) < 3:
@@ -235,10 +341,9 @@ def extrapolate(corr: pd.DataFrame, reps: np.ndarray, level: float = 0.95) -> pd
         coef = pinv @ y if ok else np.array([np.nan, np.nan])
         yb = reps[g.index.to_numpy()]  # (3, B)
         cb = pinv @ yb
+        interval = interval_of(corr, level, g.index)
         ilo, ihi = interval.bounds(np.asarray(coef[0]), cb[0]) if ok else (np.nan, np.nan)
-        resid = y - a @ coef if ok else np.full(3, np.nan)
-        dof = 3 - 2  # three widths, two line parameters
-        se = float(np.sqrt(np.sum(resid**2) / dof * np.linalg.inv(a.T @ a)[0, 0])) if ok else np.nan
+        sd = float(interval.sd(cb[0])) if ok else np.nan
         rows.append(
             dict(zip(group_keys, key, strict=True))
             | {
@@ -247,7 +352,8 @@ def extrapolate(corr: pd.DataFrame, reps: np.ndarray, level: float = 0.95) -> pd
                 "slope": float(coef[1]),
                 "intercept_lo": float(ilo),
                 "intercept_hi": float(ihi),
-                "fit_se": se,
+                "intercept_sd": sd,
+                "tau_int": float(interval.tau),
                 "widths_dp": ",".join(f"{v:g}" for v in g["filter_dp"]),
                 "reliable": ok,
                 "_rows": tuple(g.index.to_numpy()),
@@ -263,18 +369,25 @@ def fit_kappa(
     *,
     phi_max: float = correlations.PHI_MAX_PARMENTIER,
 ) -> pd.DataFrame:
-    """kappa of 1 - kappa h(phi) per (method, direction, n_p) with its interval."""
+    """kappa of 1 - kappa h(phi) per (method, form, direction, n_p) with its interval.
+
+    The primary ``kappa`` weights each bin's intercept by its inverse variance (the
+    replicate intercepts' inflated spread): kappa = sum w h (1 - I) / sum w h^2;
+    ``kappa_unweighted`` (w = 1) is the sensitivity. Both replicate sets use the same
+    weights, so the interval is that of the weighted estimator."""
     rows = []
     if ext.empty:
         return pd.DataFrame(columns=KAPPA_COLUMNS)
-    for key, g in ext.groupby(["method", "direction", "n_p"], sort=True):
+    if "form" not in ext:
+        ext = ext.assign(form="A")
+    for key, g in ext.groupby(["method", "form", "direction", "n_p"], sort=True):
         g = g[g["reliable"] & (g["phi_mean"] > 0) & (g["phi_mean"] < phi_max)]
         if g.empty:
             continue
         h = correlations.parmentier_h(g["phi_mean"].to_numpy(), phi_max)
         if not np.any(h > 0):
             continue
-        kappa = float(np.sum(h * (1 - g["intercept"].to_numpy())) / np.sum(h**2))
+        intercepts = g["intercept"].to_numpy()
         # replicate intercepts: the same pseudo-inverse applied to each replicate
         boots = []
         for _, r in g.iterrows():
@@ -284,19 +397,24 @@ def fit_kappa(
             boots.append((pinv @ reps[rows_idx])[0])
         ib = np.vstack(boots)  # (bins, B)
         good = np.all(np.isfinite(ib), axis=0)
-        kb = (h @ (1 - ib[:, good])) / np.sum(h**2)
+        var = g["intercept_sd"].to_numpy(float) ** 2 if "intercept_sd" in g else np.ones(len(g))
+        weighted = bool(np.all(np.isfinite(var)) and np.all(var > 0))
+        w = 1.0 / var if weighted else np.ones(len(g))
+        kappa = float(np.sum(w * h * (1 - intercepts)) / np.sum(w * h**2))
+        kappa_plain = float(np.sum(h * (1 - intercepts)) / np.sum(h**2))
+        kb = ((w * h) @ (1 - ib[:, good])) / np.sum(w * h**2)
         klo, khi = interval.bounds(np.asarray(kappa), kb) if kb.size > 1 else (np.nan, np.nan)
         rows.append(
-            dict(zip(["method", "direction", "n_p"], key, strict=True))
+            dict(zip(["method", "form", "direction", "n_p"], key, strict=True))
             | {
                 "kappa": kappa,
                 "kappa_lo": float(klo),
                 "kappa_hi": float(khi),
+                "kappa_unweighted": kappa_plain,
+                "weighting": "inverse variance" if weighted else "none (no variance)",
                 "n_bins": int(len(g)),
                 "phi_max": phi_max,
-                "rms_residual": float(
-                    np.sqrt(np.mean((g["intercept"].to_numpy() - (1 - kappa * h)) ** 2))
-                ),
+                "rms_residual": float(np.sqrt(np.mean((intercepts - (1 - kappa * h)) ** 2))),
             }
         )
     return pd.DataFrame(rows, columns=KAPPA_COLUMNS)

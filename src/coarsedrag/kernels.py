@@ -8,9 +8,9 @@ positions already wrapped into ``[0, L)`` and periodic grids indexed ``[ix, iy, 
   per-thread private grids then a sum (no atomics), weights renormalised.
 * :func:`gather` - grid fields at points, trilinear or cell.
 * :func:`bin_lagrangian` - the fused per-sample loop of Eq. 15/16: gathers the
-  filtered fields at each sample, evaluates Wen & Yu at the filtered values and adds
-  the sample straight into per-thread bin sums, so no per-particle array of
-  filtered values is ever stored.
+  filtered fields at each sample (cell, trilinear or kernel), evaluates Wen & Yu at the
+  filtered values in both forms (A, B) and adds the sample straight into per-thread bin
+  sums, so no per-particle array of filtered values is ever stored.
 * :func:`knn` - the k nearest neighbours of each query point under periodic
   distances, sorted by distance, with a cell list.
 """
@@ -26,7 +26,7 @@ from numba import njit, prange
 KERNEL, TRILINEAR, CELL = 0, 1, 2
 SCHEMES = {"kernel": KERNEL, "trilinear": TRILINEAR, "cell": CELL}
 # columns of the per-bin sums of bin_lagrangian (see binning.SUMS)
-N_SUMS = 15
+N_SUMS = 16
 
 
 @njit(cache=True, inline="always")
@@ -166,52 +166,67 @@ def _wen_yu_particle(phi, w, d_p, rho_g, mu_g, vp):
     return 0.75 * cdre * mu_g * vp / (eps * d_p * d_p) * eps**-1.65
 
 
+@njit(cache=True, inline="always")
+def _gather1(fields, f, ix, iy, iz, wx, wy, wz, mx, my, mz):
+    v = 0.0
+    for a in range(mx):
+        for b in range(my):
+            wab = wx[a] * wy[b]
+            for c in range(mz):
+                v += wab * wz[c] * fields[f, ix[a], iy[b], iz[c]]
+    return v
+
+
 @njit(cache=True, parallel=True)
 def _bin_lagrangian(
-    xs, vs, a_res, fields, spacing, axis, edges, d_p, rho_g, mu_g, vp, min_slip, phi_empty, nthreads
+    xs,
+    vs,
+    a_res,
+    fields,
+    spacing,
+    axis,
+    edges,
+    d_p,
+    rho_g,
+    mu_g,
+    vp,
+    min_slip,
+    phi_empty,
+    scheme_u,
+    scheme_phi,
+    pressure,
+    nthreads,
 ):
-    """fields: (5, nx, ny, nz) = u~_gx, u~_gy, u~_gz, phi_f, d_axis <p>. a_res: resolved part."""
+    """fields: (5, nx, ny, nz) = u~_gx, u~_gy, u~_gz, phi_f, d_axis <p>; a_res: the resolved
+    force. Gas velocity and pressure gradient are gathered with ``scheme_u``, phi_f with
+    ``scheme_phi``. Sums for form A (index 0) and B (index 1, Wen & Yu / eps)."""
     nf, nx, ny, nz = fields.shape
     nb = edges.shape[0] - 1
     n = xs.shape[0]
-    acc = np.zeros((nthreads, nb, N_SUMS))
+    acc = np.zeros((nthreads, 2, nb, N_SUMS))
     chunk = (n + nthreads - 1) // nthreads
     for t in prange(nthreads):
-        ix = np.empty(2, np.int64)
-        iy = np.empty(2, np.int64)
-        iz = np.empty(2, np.int64)
+        ix = np.empty(5, np.int64)
+        iy = np.empty(5, np.int64)
+        iz = np.empty(5, np.int64)
         wx = np.empty(5)
         wy = np.empty(5)
         wz = np.empty(5)
         val = np.empty(5)
         s = acc[t]
         for p in range(t * chunk, min(n, (t + 1) * chunk)):
-            _stencil1(xs[p, 0] / spacing[0], nx, TRILINEAR, ix, wx)
-            _stencil1(xs[p, 1] / spacing[1], ny, TRILINEAR, iy, wy)
-            _stencil1(xs[p, 2] / spacing[2], nz, TRILINEAR, iz, wz)
-            for f in range(5):
-                v = 0.0
-                for a in range(2):
-                    for b in range(2):
-                        wab = wx[a] * wy[b]
-                        for c in range(2):
-                            v += wab * wz[c] * fields[f, ix[a], iy[b], iz[c]]
-                val[f] = v
+            mx = _stencil1(xs[p, 0] / spacing[0], nx, scheme_u, ix, wx)
+            my = _stencil1(xs[p, 1] / spacing[1], ny, scheme_u, iy, wy)
+            mz = _stencil1(xs[p, 2] / spacing[2], nz, scheme_u, iz, wz)
+            for f in range(3):
+                val[f] = _gather1(fields, f, ix, iy, iz, wx, wy, wz, mx, my, mz)
+            val[4] = _gather1(fields, 4, ix, iy, iz, wx, wy, wz, mx, my, mz) if pressure else 0.0
+            if scheme_phi != scheme_u:
+                mx = _stencil1(xs[p, 0] / spacing[0], nx, scheme_phi, ix, wx)
+                my = _stencil1(xs[p, 1] / spacing[1], ny, scheme_phi, iy, wy)
+                mz = _stencil1(xs[p, 2] / spacing[2], nz, scheme_phi, iz, wz)
+            val[3] = _gather1(fields, 3, ix, iy, iz, wx, wy, wz, mx, my, mz)
             phi = val[3]
-            if phi < phi_empty:
-                k = 0
-                while k < nb - 1 and phi >= edges[k + 1]:
-                    k += 1
-                s[k, 3] += 1.0
-                continue
-            wxs = val[0] - vs[p, 0]
-            wys = val[1] - vs[p, 1]
-            wzs = val[2] - vs[p, 2]
-            slip = wxs if axis == 0 else (wys if axis == 1 else wzs)
-            wmag = math.sqrt(wxs * wxs + wys * wys + wzs * wzs)
-            beta = _wen_yu_particle(phi, wmag, d_p, rho_g, mu_g, vp)
-            force = a_res[p] + vp * val[4]
-            model_force = beta * slip
             # bin: phi_f in [edges[k], edges[k+1]), the top bin takes everything above
             k = 0
             if phi >= edges[nb]:
@@ -225,30 +240,63 @@ def _bin_lagrangian(
                     else:
                         hi = mid
                 k = lo
-            s[k, 0] += 1.0
-            s[k, 4] += phi
-            if abs(slip) < min_slip:
-                s[k, 2] += 1.0
-            else:
-                num = force / slip
-                s[k, 1] += 1.0
-                s[k, 5] += num
-                s[k, 6] += beta
-                s[k, 7] += num * num
-                s[k, 8] += beta * beta
-                s[k, 9] += num * beta
-            s[k, 10] += force
-            s[k, 11] += model_force
-            s[k, 12] += force * force
-            s[k, 13] += model_force * model_force
-            s[k, 14] += force * model_force
+            if phi < phi_empty:
+                s[0, k, 3] += 1.0
+                s[1, k, 3] += 1.0
+                continue
+            wxs = val[0] - vs[p, 0]
+            wys = val[1] - vs[p, 1]
+            wzs = val[2] - vs[p, 2]
+            slip = wxs if axis == 0 else (wys if axis == 1 else wzs)
+            wmag = math.sqrt(wxs * wxs + wys * wys + wzs * wzs)
+            beta_a = _wen_yu_particle(phi, wmag, d_p, rho_g, mu_g, vp)
+            force = a_res[p] + vp * val[4]
+            small = abs(slip) < min_slip
+            for form in range(2):
+                beta = beta_a if form == 0 else beta_a / (1.0 - phi)
+                model_force = beta * slip
+                r = s[form]
+                r[k, 0] += 1.0
+                r[k, 4] += phi
+                if small:
+                    r[k, 2] += 1.0
+                else:
+                    num = force / slip
+                    r[k, 1] += 1.0
+                    r[k, 5] += num
+                    r[k, 6] += beta
+                    r[k, 7] += num * num
+                    r[k, 8] += beta * beta
+                    r[k, 9] += num * beta
+                    r[k, 15] += num / beta
+                r[k, 10] += force
+                r[k, 11] += model_force
+                r[k, 12] += force * force
+                r[k, 13] += model_force * model_force
+                r[k, 14] += force * model_force
     return acc.sum(axis=0)
 
 
 def bin_lagrangian(
-    xs, vs, a_res, fields, spacing, axis, edges, d_p, rho_g, mu_g, min_slip, phi_empty
+    xs,
+    vs,
+    a_res,
+    fields,
+    spacing,
+    axis,
+    edges,
+    d_p,
+    rho_g,
+    mu_g,
+    min_slip,
+    phi_empty,
+    *,
+    gather_u="trilinear",
+    gather_phi="trilinear",
+    pressure=True,
 ):
-    """Per-bin sums (nb, 15) in the column order of ``binning.SUMS``."""
+    """Per-form, per-bin sums (2, nb, N_SUMS) in the column order of ``binning.SUMS``
+    (form A first, then B)."""
     return _bin_lagrangian(
         np.ascontiguousarray(xs, dtype=np.float64),
         np.ascontiguousarray(vs, dtype=np.float64),
@@ -263,6 +311,9 @@ def bin_lagrangian(
         float(np.pi / 6.0 * d_p**3),
         float(min_slip),
         float(phi_empty),
+        SCHEMES[gather_u],
+        SCHEMES[gather_phi],
+        bool(pressure),
         numba.get_num_threads(),
     )
 

@@ -367,6 +367,7 @@ def limits_by_froude(
     phi_max: float = correlations.PHI_MAX_PARMENTIER,
     method: str = "eulerian",
     direction: str = "z",
+    subtitle: str = "",
 ) -> pd.DataFrame:
     """Delta_f -> infinity limits for every Froude number with kappa per Fr_p (Fig. 9)."""
     phi = np.linspace(0.0, 0.6, 300)
@@ -395,9 +396,8 @@ def limits_by_froude(
                     label=rf"$\kappa$ = {kv:.2f}",
                 )
             rows.append(g)
-        return _finish_limits(
-            fig, ax, f"{METHOD_TITLES[method]}: limits per Froude number", rows, out_png
-        )
+        title = f"{METHOD_TITLES[method]}: limits per Froude number"
+        return _finish_limits(fig, ax, title + (f"\n{subtitle}" if subtitle else ""), rows, out_png)
 
 
 def checks_figure(

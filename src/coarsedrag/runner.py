@@ -183,13 +183,24 @@ def _stream(
         )
 
 
+def _set_entry(control: Path, key: str, value: str) -> None:
+    text = control.read_text()
+    new, n = re.subn(rf"(?m)^{key}\s+[^;]+;", f"{key:<16}{value};", text)
+    if n != 1:
+        raise SolverError(f"{control}: no single {key} entry to set")
+    if new != text:
+        control.write_text(new)
+
+
 def _set_end_time(control: Path, end_time: float) -> None:
     """Point the run's controlDict at ``end_time`` (one restart chunk, or the whole run)."""
-    text = control.read_text()
-    new, n = re.subn(r"(?m)^endTime\s+[^;]+;", f"endTime         {end_time!r};", text)
-    if n != 1:
-        raise SolverError(f"{control}: no single endTime entry to set")
-    control.write_text(new)
+    _set_entry(control, "endTime", repr(end_time))
+
+
+def _set_write_interval(control: Path, steps: int) -> None:
+    """Write every ``steps`` steps (OpenFOAM counts them from the run's first step, also
+    across restarts, so the snapshot steps stay multiples of the snapshot interval)."""
+    _set_entry(control, "writeInterval", str(int(steps)))
 
 
 def _run_cfdem(
@@ -330,15 +341,18 @@ def _time_dirs_at(rundir: Path, t: float, dt: float) -> list[Path]:
     return found
 
 
-def _stops(latest: float, warm: float, end_time: float) -> list[float]:
-    """Where the solver, now at ``latest``, stops on the way to ``end_time``: there, and
-    first at the end of the warm-up ``warm`` (when the run is before it), so that the drive
-    is corrected before the first snapshot. Nothing when the run is already at ``end_time``."""
+def _stops(latest: float, warm: float, end_time: float, baseline: float = 0.0) -> list[float]:
+    """Where the solver, now at ``latest``, stops on the way to ``end_time``: there, first
+    at the last baseline snapshot ``baseline`` (written more often until then) and at the
+    end of the warm-up ``warm`` (when the run is before them), so that the drive is
+    corrected before the first snapshot. Nothing when the run is already at ``end_time``."""
     if latest >= end_time * (1 - 1e-9):
         return []
-    if 0 < warm and latest < warm * (1 - 1e-9) and warm < end_time * (1 - 1e-9):
-        return [warm, end_time]
-    return [end_time]
+    out = []
+    for t in (baseline, warm):
+        if 0 < t and latest < t * (1 - 1e-9) and t < end_time * (1 - 1e-9) and t not in out:
+            out.append(t)
+    return [*out, end_time]
 
 
 def run_case(
@@ -369,14 +383,24 @@ def run_case(
         since = (openfoam.time_directories(foam)[-1][0], time.monotonic())
         correct = not cfdem and bool(meta.get("drive_correction", False))
         warm = float(meta.get("warmup_end", 0.0))  # type: ignore[arg-type]
-        for stop in _stops(since[0], warm if correct else 0.0, end_time):
+        baseline = [float(t) for t in meta.get("baseline_times", [])]  # type: ignore[union-attr]
+        base_end = baseline[-1] if baseline else 0.0
+        dt = float(meta["dt"])  # type: ignore[arg-type]
+        for stop in _stops(since[0], warm if correct else 0.0, end_time, base_end):
             # the time the solver restarts from: a decomposed run's own, else the case's
             procs = rundir / "processor0"
             where = procs if tasks > 1 and not cfdem and procs.is_dir() else foam
             latest = openfoam.time_directories(where)[-1][0]
-            if correct and latest > 0:
+            if correct and latest > base_end + 0.5 * dt:
                 correct_drive(rundir, latest, log)
-            _set_end_time(foam / "system" / "controlDict", stop)
+            control = foam / "system" / "controlDict"
+            _set_end_time(control, stop)
+            if baseline:  # the baseline leg writes every baseline_every steps
+                early = stop <= base_end + 0.5 * dt
+                _set_write_interval(
+                    control,
+                    int(meta["baseline_every" if early else "steps_per_snapshot"]),  # type: ignore[call-overload]
+                )
             if cfdem:
                 _run_cfdem(rundir, log, end_time, tasks, mpi, progress)
                 continue
@@ -393,10 +417,9 @@ def run_case(
             else:
                 _stream([app], rundir, log, end_time, progress, series, since)
         written = [t for t, _ in openfoam.time_directories(foam)]
-    dt = float(meta["dt"])  # type: ignore[arg-type]
     missing = [
         t
-        for t in meta["snapshot_times"]  # type: ignore[union-attr]
+        for t in [*baseline, *meta["snapshot_times"]]  # type: ignore[misc]
         if t <= end_time + 0.5 * dt and not any(abs(t - w) <= 0.5 * dt for w in written)
     ]
     if missing:

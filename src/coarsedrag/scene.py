@@ -51,9 +51,16 @@ def physics_summary(cfg: Mapping[str, Any]) -> list[str]:
             "particle rotation"
         )
     lines.append(f"gas at the particles: {solver['interpolation']} interpolation")
+    resolved = ana.get("resolved_force", "solver")
+    how = (
+        "the solver's drag (f_drag), phi and cell counts"
+        if resolved == "solver"
+        else f"recomputed (authors' convention, {ana['mapping']} re-mapping)"
+    )
     lines.append(
         f"analysis: filters of {ana['filter_cells']} cells, parcels of n_p = "
-        f"{ana['parcel_sizes']} particles, {ana['mapping']} mapping"
+        f"{ana['parcel_sizes']} particles; resolved force: {how}; estimator "
+        f"{ana.get('estimator', 'force_ratio')}"
     )
     return lines
 
@@ -92,12 +99,6 @@ def warnings(cfg: Mapping[str, Any]) -> list[str]:
                 f"{lv / case.d_p:.0f} d_p with the Wen & Yu v_t = {v_t:.3g} m/s; wanted: "
                 f"{MIN_VERTICAL_FROUDE_LENGTHS:g} along gravity, {MIN_LATERAL_FROUDE_LENGTHS:g} "
                 "across): the box limits the clusters, so a closure from it is box-limited"
-            )
-        largest = max(widths) * case.d_p
-        if largest > min(case.lengths) / 2:
-            out.append(
-                f"{case.name}: the widest filter ({max(widths):g} d_p) is more than half the "
-                "shortest box edge: its filtered fields are dominated by the periodic images"
             )
     if cfg["backend"] == "mppic":
         out.append(

@@ -13,6 +13,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from . import atomic, binning, coarsening, config, packing, plotting, snapshot
@@ -98,25 +99,68 @@ def finish_run(chunks: Sequence[Path], out: Path) -> None:
     atomic.write_json(out, summary)
 
 
-def convert(rundir: Path, index: int, out: Path, scene: str) -> Path:
-    """Snapshot ``index`` (1-based) of a finished run to the contract's HDF5."""
+def snapshot_time(meta: Mapping[str, Any], key: str | int) -> float:
+    """The time of snapshot ``key``: ``"003"`` (or 3) the third snapshot, ``"b01"`` the first
+    baseline snapshot."""
+    text = str(key)
+    kind, number = (
+        ("baseline_times", text[1:]) if text.startswith("b") else ("snapshot_times", text)
+    )
+    times = list(meta.get(kind, []))
+    k = int(number)
+    if not 1 <= k <= len(times):
+        raise ValueError(
+            f"no snapshot {text!r}: the run has {len(times)} {kind.split('_')[0]} times"
+        )
+    return float(times[k - 1])
+
+
+def baseline_keys(cfg: Mapping[str, Any], case: config.Case) -> list[str]:
+    """The baseline snapshots of ``case`` (none for cfdem, whose Allrun writes on its own)."""
+    if cfg["backend"] == "cfdem":
+        return []
+    return [f"b{k:02d}" for k in range(1, plan.plan_case(case, cfg).baseline_count + 1)]
+
+
+def convert(rundir: Path, key: str | int, out: Path, scene: str) -> Path:
+    """Snapshot ``key`` (``"003"``: the third; ``"b01"``: the first baseline one) of a
+    finished run to the contract's HDF5."""
     from . import checks
 
     meta = openfoam.case_metadata(rundir)
-    times = meta["snapshot_times"]
-    assert isinstance(times, list)
+    when = snapshot_time(meta, key)
     if meta.get("backend") == "cfdem":
         from .readers import cfdem as cfdem_reader
 
-        snap = cfdem_reader.read_snapshot(rundir, float(times[index - 1]))
+        snap = cfdem_reader.read_snapshot(rundir, when)
         model = "A"
     else:
-        snap = openfoam.read_snapshot(rundir, float(times[index - 1]))
+        snap = openfoam.read_snapshot(rundir, when)
         model = "B"
     # neither solver writes the drag alone per particle: recompute it as the solver does
-    snap.f_drag = checks.solver_drag(snap, str(meta.get("interpolation", "cell")), model)
-    snap.extra_attrs.update({"scene": scene, "case": str(meta["case"]), "snapshot": index})
+    interpolation = str(meta.get("interpolation", "cell"))
+    snap.f_drag = checks.solver_drag(snap, interpolation, model)
+    snap.extra_attrs.update(
+        {
+            "scene": scene,
+            "case": str(meta["case"]),
+            "snapshot": str(key),
+            "drag_form": model,
+            "interpolation": interpolation,
+        }
+    )
     return snapshot.write(out, snap)
+
+
+def convention(cfg: Mapping[str, Any], snap: snapshot.Snapshot) -> coarsening.Convention:
+    """The analysis convention of ``cfg`` for ``snap`` (method.md "Which resolved quantities")."""
+    ana = cfg["analysis"]
+    return coarsening.convention_for(
+        snap,
+        ana.get("resolved_force", "solver"),
+        mapping=ana.get("mapping", "kernel"),
+        filtered_interpolation=ana.get("filtered_interpolation", "consistent"),
+    )
 
 
 def filter_snapshot(path: Path, cfg: Mapping[str, Any], out: Path) -> pd.DataFrame:
@@ -126,7 +170,10 @@ def filter_snapshot(path: Path, cfg: Mapping[str, Any], out: Path) -> pd.DataFra
     cell_dp = float(snap.spacing[0] / snap.d_p)
     edges = binning.bin_edges(ana["phi_bin_width"], ana["phi_bin_max"])
     dirs = tuple(ana["directions"])
-    state = coarsening.grid_state(snap, ana["mapping"])
+    try:
+        state = coarsening.grid_state(snap, convention(cfg, snap))
+    except coarsening.MissingDragError as err:
+        raise coarsening.MissingDragError(f"{path}: {err}") from None
     tables = []
     for width in ana["filter_cells"]:
         samples = coarsening.eulerian(snap, width, dirs, state=state)
@@ -139,7 +186,6 @@ def filter_snapshot(path: Path, cfg: Mapping[str, Any], out: Path) -> pd.DataFra
             directions=dirs,
             parcel_sizes=tuple(ana["parcel_sizes"]),
             state=state,
-            resolved=resolved_interpolation(cfg),
             min_slip=ana["min_slip"],
             seed_fraction=ana["parcel_seed_fraction"],
             seed=ana["parcel_seed"],
@@ -148,15 +194,6 @@ def filter_snapshot(path: Path, cfg: Mapping[str, Any], out: Path) -> pd.DataFra
     table = pd.concat(tables, ignore_index=True)
     _write_table(table, out)
     return table
-
-
-def resolved_interpolation(cfg: Mapping[str, Any]) -> str:
-    """Interpolation of the resolved gas values at particles: the solver's unless overridden."""
-    choice = cfg["analysis"].get("resolved_interpolation", "solver")
-    if choice != "solver":
-        return str(choice)
-    solver = cfg.get("solver", {}).get("interpolation", "cell")
-    return "cell" if solver == "cell" else "trilinear"
 
 
 def aggregate(paths: Sequence[Path], out: Path) -> pd.DataFrame:
@@ -170,6 +207,81 @@ def group_name(d_p: float) -> str:
     return f"d{d_p * 1e6:g}"
 
 
+def primary_form(cfg: Mapping[str, Any]) -> str:
+    """The Wen & Yu form the figures normalise by: the fine solver's unless configured."""
+    choice = cfg["analysis"].get("drag_form", "solver")
+    if choice != "solver":
+        return str(choice)
+    return "A" if cfg["backend"] == "cfdem" else "B"
+
+
+FORM_NAMES = {
+    "A": "Wen & Yu model A (eps^-1.65: the paper's, CFDEM's)",
+    "B": "Wen & Yu model B (eps^-2.65: OpenFOAM's WenYuDrag, DPMFoam/MPPICFoam)",
+}
+
+
+def formulation(cfg: Mapping[str, Any]) -> dict[str, Any]:
+    """What the coefficients measure, for the summary and the report."""
+    ana = cfg["analysis"]
+    solver = ana.get("resolved_force", "solver")
+    model_a = cfg["backend"] == "cfdem"
+    return {
+        "resolved_force": solver,
+        "resolved": (
+            "the drag the solver applied: particles/f_drag per particle, sum f_drag / V_cell "
+            "per cell; the solver's phi; u_s from the particles in each cell"
+            if solver == "solver"
+            else "the authors' convention: phi and u_s re-mapped with the "
+            f"{ana.get('mapping', 'kernel')} kernel, Wen & Yu model A recomputed with "
+            "kernel-weighted gas values at each particle"
+        ),
+        "solver_form": "A" if model_a else "B",
+        "pressure_terms": (
+            "explicit (model A: -V_p dp|i + V_p d<p>|i, -<phi dp> + phi_f d<p>)"
+            if model_a
+            else "none resolved (model B: the particles feel no pressure-gradient force)"
+        ),
+        "filtered_interpolation": ana.get("filtered_interpolation", "consistent"),
+        "estimator": ana.get("estimator", "force_ratio"),
+        "figures_form": primary_form(cfg),
+        "forms": FORM_NAMES,
+    }
+
+
+def baseline_table(tables: Mapping[str, Sequence[pd.DataFrame]], estimator: str) -> pd.DataFrame:
+    """The self-induced-velocity baseline B(Delta_f) per (method, form, direction, n_p,
+    width) from early, still homogeneous snapshots: the estimator over every phi bin
+    together, with the spread of its per-snapshot values."""
+    from . import fitting
+
+    frames = [t for snaps in tables.values() for t in snaps]
+    keys = ["method", "form", "direction", "n_p", "filter_cells", "filter_dp"]
+    per = []
+    for i, t in enumerate(frames):
+        g = t.groupby(keys, as_index=False)[list(fitting.RATIO_SUMS)].sum()
+        g["snapshot"] = i
+        per.append(g)
+    allp = pd.concat(per, ignore_index=True)
+    tot = allp.groupby(keys, as_index=False)[list(fitting.RATIO_SUMS)].sum()
+    with np.errstate(divide="ignore", invalid="ignore"):
+
+        def value(g: pd.DataFrame) -> np.ndarray:
+            return {
+                "force_ratio": g["sum_force"] / g["sum_model_force"],
+                "coefficient_ratio": g["sum_num"] / g["sum_den"],
+                "mean_ratio": g["sum_ratio"] / g["n_used"],
+            }[estimator].to_numpy(float)
+
+        tot["baseline"] = value(tot)
+        allp["value"] = value(allp)
+    spread = allp.groupby(keys)["value"].agg(["std", "count"]).reset_index()
+    out = tot[keys + ["baseline"]].merge(spread, on=keys)
+    out = out.rename(columns={"std": "baseline_sd_snapshots", "count": "baseline_snapshots"})
+    out["phi_mean"] = (tot["sum_phi"] / tot["count"].where(tot["count"] > 0)).to_numpy()
+    return out
+
+
 def analyse(
     snapshot_tables: Mapping[str, Sequence[Path]],
     cfg: Mapping[str, Any],
@@ -177,48 +289,124 @@ def analyse(
     summary_path: Path,
     *,
     n_boot: int = 400,
+    baseline_tables: Mapping[str, Sequence[Path]] | None = None,
 ) -> dict[str, Any]:
-    """Corrections with intervals, Delta_f -> infinity limits and kappa per particle size.
+    """Corrections with intervals, Delta_f -> infinity limits and kappa per particle size,
+    in both Wen & Yu forms; raw and divided by the self-induced-velocity baseline measured
+    on the early snapshots (``baseline_tables``), where there are any.
 
-    Writes ``corrections.csv``, ``extrapolation.csv`` and ``kappa.csv`` to ``outdir`` and the
-    machine-readable summary to ``summary_path``.
+    Writes ``corrections.csv``, ``extrapolation.csv``, ``kappa.csv`` (and ``baseline.csv``)
+    to ``outdir`` and the machine-readable summary to ``summary_path``.
     """
     from . import fitting
 
     ana = cfg["analysis"]
+    estimator = ana.get("estimator", "force_ratio")
     groups: dict[str, dict[str, list[pd.DataFrame]]] = {}
     for name, paths in snapshot_tables.items():
         case = config.case_by_name(cfg, name)
         groups.setdefault(group_name(case.d_p), {})[name] = [pd.read_parquet(p) for p in paths]
-    corr_all, ext_all, kap_all = [], [], []
+    base_groups: dict[str, dict[str, list[pd.DataFrame]]] = {}
+    for name, paths in (baseline_tables or {}).items():
+        if paths:
+            case = config.case_by_name(cfg, name)
+            base_groups.setdefault(group_name(case.d_p), {})[name] = [
+                pd.read_parquet(p) for p in paths
+            ]
+    corr_all, ext_all, kap_all, base_all = [], [], [], []
+    keys = ["method", "form", "direction", "n_p", "filter_cells"]
     for group, tables in sorted(groups.items()):
         case = config.case_by_name(cfg, next(iter(tables)))
         st = fitting.stack(tables)
-        corr, reps = fitting.correction_table(st, n_boot=n_boot, min_count=ana["min_bin_count"])
-        ext = fitting.extrapolate(corr, reps)
-        kap = fitting.fit_kappa(ext, reps, fitting.interval_of(corr, 0.95), phi_max=ana["phi_max"])
-        for frame in (corr, ext, kap):
-            frame.insert(0, "Fr_p", case.froude)
-            frame.insert(0, "d_p", case.d_p)
-            frame.insert(0, "group", group)
+        corr, reps = fitting.correction_table(
+            st, n_boot=n_boot, min_count=ana["min_bin_count"], estimator=estimator
+        )
+        variants = [(False, corr, reps)]
+        if group in base_groups:
+            base = baseline_table(base_groups[group], estimator)
+            b = corr[keys].merge(base[keys + ["baseline"]], on=keys, how="left")["baseline"]
+            corr["baseline"] = b.to_numpy()
+            corr["ratio_over_baseline"] = corr["ratio"] / corr["baseline"]
+            divided = corr.copy()
+            scale = corr["baseline"].to_numpy(float)
+            for col in ("ratio", "ratio_lo", "ratio_hi"):
+                divided[col] = corr[col] / scale
+            variants.append((True, divided, reps / scale[:, None]))
+            base.insert(0, "group", group)
+            base_all.append(base)
+        for divided_flag, c, r in variants:
+            ext = fitting.extrapolate(c, r)
+            kap = fitting.fit_kappa(ext, r, fitting.interval_of(c, 0.95), phi_max=ana["phi_max"])
+            for frame in (ext, kap):
+                frame.insert(0, "baseline_divided", divided_flag)
+                frame.insert(0, "Fr_p", case.froude)
+                frame.insert(0, "d_p", case.d_p)
+                frame.insert(0, "group", group)
+            ext_all.append(ext.drop(columns=["_rows"], errors="ignore"))
+            kap_all.append(kap)
+        corr.insert(0, "Fr_p", case.froude)
+        corr.insert(0, "d_p", case.d_p)
+        corr.insert(0, "group", group)
         corr_all.append(corr)
-        ext_all.append(ext.drop(columns=["_rows"], errors="ignore"))
-        kap_all.append(kap)
     outdir = Path(outdir)
     corr_df = pd.concat(corr_all, ignore_index=True)
     ext_df = pd.concat(ext_all, ignore_index=True)
     kap_df = pd.concat(kap_all, ignore_index=True) if kap_all else pd.DataFrame()
-    for frame, name in ((corr_df, "corrections"), (ext_df, "extrapolation"), (kap_df, "kappa")):
+    base_df = pd.concat(base_all, ignore_index=True) if base_all else pd.DataFrame()
+    for frame, name in (
+        (corr_df, "corrections"),
+        (ext_df, "extrapolation"),
+        (kap_df, "kappa"),
+        (base_df, "baseline"),
+    ):
         _write_csv(frame, outdir / f"{name}.csv")
     from . import scene
 
+    measured = bool(corr_df["tau_measured"].all())
+    n_snap = int(corr_df["snapshots"].min())
+    interval_note = (
+        "95 %: snapshot bootstrap, sd inflated by sqrt(2 tau_int) with tau_int measured per "
+        "bin (never below the box-wide force ratio's), Student t; no interval below 2 "
+        "degrees of freedom"
+    )
+    if not measured:
+        interval_note += (
+            f"; NOTE: {n_snap} snapshot(s) per case are too few to measure a correlation time "
+            f"(at least {fitting.MIN_SNAPSHOTS_FOR_TAU} needed), so the intervals assume "
+            "independent snapshots (tau_int = 0.5) and are optimistic"
+        )
+    has_baseline = not base_df.empty
     summary = {
         "scene": cfg["scene"],
         "purpose": cfg.get("purpose", "demo"),
         "physics": scene.physics_summary(cfg),
         "warnings": scene.warnings(cfg),
-        "estimator": "ratio of bin sums: sum(filtered coefficient) / sum(Wen-Yu, filtered values)",
-        "interval": "95 %: snapshot bootstrap, sd inflated by sqrt(2 tau_int), Student t",
+        "formulation": formulation(cfg),
+        "estimator": {
+            "force_ratio": "sum F / sum beta_WY(phi_f, w~) w~ (robust where w~ changes sign)",
+            "coefficient_ratio": "sum (F / w~) / sum beta_WY(phi_f, w~) (the paper's)",
+            "mean_ratio": "mean of per-sample F / (beta_WY w~) (the authors' code)",
+            "primary": estimator,
+        },
+        "interval": interval_note,
+        "tau_measured": measured,
+        "reliability": (
+            f"a bin is reliable with at least {ana['min_bin_count']} independent filter "
+            "volumes (samples x (cell / Delta_f)^3; particle samples as the cells they fill)"
+        ),
+        "baseline": {
+            "measured": has_baseline,
+            "what": (
+                "the correction of early, still homogeneous snapshots (t <= 0.3 tau_p): the "
+                "self-induced velocity of point-particle CFD-DEM, not clusters"
+            ),
+            "compared_with_paper": (
+                "kappa of the corrections divided by the baseline (baseline_divided = true)"
+                if has_baseline
+                else "kappa of the raw corrections (no baseline snapshots in this scene)"
+            ),
+            "values": _records(base_df),
+        },
         "phi_max": ana["phi_max"],
         "kappa": _records(kap_df),
         "extrapolation": _records(ext_df),
@@ -245,15 +433,30 @@ def figures(analysis_dir: Path, cfg: Mapping[str, Any], outdir: Path) -> list[Pa
     kap = pd.read_csv(kap_path) if kap_path.stat().st_size > 1 else pd.DataFrame()
     for frame in (ext, kap):  # an empty CSV reads back as text columns
         for col in frame.columns:
-            if col not in ("group", "method", "direction", "widths_dp", "reliable"):
+            if col not in (
+                "group", "method", "form", "direction", "widths_dp", "reliable",
+                "baseline_divided", "weighting",
+            ):  # fmt: skip
                 frame[col] = pd.to_numeric(frame[col])
-        if "reliable" in frame:
-            frame["reliable"] = frame["reliable"].astype(bool)
+        for col in ("reliable", "baseline_divided"):
+            if col in frame:
+                frame[col] = frame[col].astype(str).str.lower().isin(["true", "1"])
+    # the figures show one Wen & Yu form (both are in the CSVs and the summary); the limit
+    # figures the kappa that is compared with the paper (baseline-divided where measured)
+    form = primary_form(cfg)
+    corr = corr[corr["form"] == form]
+    ext, kap = ext[ext["form"] == form], kap[kap["form"] == form] if len(kap) else kap
+    divided = bool(ext["baseline_divided"].any())
+    ext_raw = ext[~ext["baseline_divided"].astype(bool)]
+    ext = ext[ext["baseline_divided"].astype(bool) == divided]
+    if len(kap):
+        kap = kap[kap["baseline_divided"].astype(bool) == divided]
+    form_label = f"Wen & Yu model {form}" + (", / self-induced baseline" if divided else "")
     outdir = Path(outdir)
     made = []
     for group, g in corr.groupby("group"):
         case = next(c for c in config.cases(cfg) if group_name(c.d_p) == group)
-        label = rf"$d_p$ = {case.d_p * 1e6:g} µm, Fr$_p$ = {case.froude:.1f}"
+        label = rf"$d_p$ = {case.d_p * 1e6:g} µm, Fr$_p$ = {case.froude:.1f}; model {form}"
         for method in ("eulerian", "lagrangian"):
             png = outdir / f"{group}_{method}.png"
             plotting.correction_vs_phi(
@@ -272,7 +475,7 @@ def figures(analysis_dir: Path, cfg: Mapping[str, Any], outdir: Path) -> list[Pa
         plotting.parcel_vs_phi(g, pick, png, title=f"Parcels and Eulerian\n{label}")
         made.append(png)
         png = outdir / f"{group}_width.png"
-        plotting.correction_vs_width(g, ext[ext["group"] == group], png, title=label)
+        plotting.correction_vs_width(g, ext_raw[ext_raw["group"] == group], png, title=label)
         made.append(png)
         png = outdir / f"{group}_limit.png"
         plotting.limit_vs_phi(
@@ -280,11 +483,11 @@ def figures(analysis_dir: Path, cfg: Mapping[str, Any], outdir: Path) -> list[Pa
             kap[kap["group"] == group] if len(kap) else kap,
             png,
             phi_max=ana["phi_max"],
-            title=rf"$\Delta_f \to \infty$: {label}",
+            title=rf"$\Delta_f \to \infty$: {label}" + ("; / baseline" if divided else ""),
         )
         made.append(png)
     png = outdir / "limits.png"
-    plotting.limits_by_froude(ext, kap, png, phi_max=ana["phi_max"])
+    plotting.limits_by_froude(ext, kap, png, phi_max=ana["phi_max"], subtitle=form_label)
     made.append(png)
     return made
 

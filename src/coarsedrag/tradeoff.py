@@ -118,9 +118,9 @@ def derived_variants(cfg: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     frac = knobs.get("parcel_seed_fraction")
     if frac is not None and frac != ana["parcel_seed_fraction"]:
         out["seeds"] = {"analysis": {"parcel_seed_fraction": frac}}
-    if knobs.get("mapping"):
-        other = "trilinear" if ana["mapping"] == "kernel" else "kernel"
-        out[other] = {"analysis": {"mapping": other}}
+    if knobs.get("resolved_force"):
+        other = "recomputed" if ana.get("resolved_force", "solver") == "solver" else "solver"
+        out[other] = {"analysis": {"resolved_force": other}}
     return out
 
 
@@ -274,18 +274,25 @@ def compare(
     costs: Mapping[str, tuple[float, float]],
     kinds: Mapping[str, str],
     knobs: Mapping[str, str],
+    form: str = "B",
 ) -> pd.DataFrame:
     """One row per setting (the reference first): cost and error against the reference.
 
     ``reference`` and each variant dir hold ``kappa.csv`` and ``extrapolation.csv``; ``costs``
-    maps a name (and ``"reference"``) to (solver, post-processing) CPU-seconds."""
+    maps a name (and ``"reference"``) to (solver, post-processing) CPU-seconds. Compared:
+    the raw corrections (not divided by a baseline) normalised by Wen & Yu in ``form``."""
 
     def read(d: Path) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
         def csv(name: str) -> pd.DataFrame:
             try:
-                return pd.read_csv(Path(d) / name)
+                frame = pd.read_csv(Path(d) / name)
             except (pd.errors.EmptyDataError, FileNotFoundError):  # nothing fittable
                 return pd.DataFrame()
+            if "form" in frame:
+                frame = frame[frame["form"] == form]
+            if "baseline_divided" in frame:
+                frame = frame[~frame["baseline_divided"].astype(bool)]
+            return frame
 
         return csv("kappa.csv"), csv("extrapolation.csv"), csv("corrections.csv")
 
@@ -447,11 +454,12 @@ def knob_text(overrides: Mapping[str, Any]) -> str:
 
 def _first(paths: Sequence[str], k: int) -> list[str]:
     """Benchmark files of snapshots 001..k (names <k>.tsv) of every case."""
-    return [p for p in paths if int(Path(p).stem) <= k]
+    return [p for p in paths if Path(p).stem.isdigit() and int(Path(p).stem) <= k]
 
 
 def compare_stage(inputs: Any, cfg: Mapping[str, Any], outputs: Any) -> pd.DataFrame:
     """The ``tradeoff_compare`` rule: costs from the benchmark files, errors from the analyses."""
+    from . import stages
     kinds = variants(cfg)
     overrides = all_variants(cfg)
     gen, run = cpu_seconds(inputs.ref_generate), cpu_seconds(inputs.ref_run)
@@ -478,6 +486,7 @@ def compare_stage(inputs: Any, cfg: Mapping[str, Any], outputs: Any) -> pd.DataF
         costs,
         kinds,
         {name: knob_text(overrides[name]) for name in kinds},
+        form=stages.primary_form(cfg),
     )
     with atomic.output(outputs.table) as tmp:
         table.to_csv(tmp, index=False)

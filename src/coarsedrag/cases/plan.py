@@ -9,7 +9,10 @@
   ``collision_resolution_steps`` sub-steps (DPMFoam sub-cycles adaptively; the plan
   reports the expected number of sub-cycles per fluid step).
 * Schedule: the warm-up is rounded up to whole snapshot intervals; snapshot k
-  (1-based) is written at step ``(warmup_intervals + k) * steps_per_snapshot``.
+  (1-based) is written at step ``(warmup_intervals + k) * steps_per_snapshot``. Before
+  that, ``baseline_snapshots`` early ones (every ``baseline_every`` steps, up to
+  ``baseline_until_tau`` tau_p, inside the warm-up): the still homogeneous suspension,
+  whose corrections are the self-induced-velocity baseline.
 """
 
 from __future__ import annotations
@@ -36,6 +39,17 @@ class Plan:
     contact_time: float
     collision_step: float
     reasons: tuple[str, ...]
+    baseline_every: int = 0  # steps between baseline snapshots (0: none)
+    baseline_count: int = 0
+
+    @property
+    def baseline_steps(self) -> list[int]:
+        """Early snapshots of the still homogeneous suspension (the self-induced baseline)."""
+        return [k * self.baseline_every for k in range(1, self.baseline_count + 1)]
+
+    @property
+    def baseline_times(self) -> list[float]:
+        return [s * self.dt for s in self.baseline_steps]
 
     @property
     def snapshot_steps(self) -> list[int]:
@@ -111,14 +125,36 @@ def plan_case(case: Case, cfg: Mapping[str, Any], *, dt: float | None = None) ->
         f"{dt_c:.3g} s ({solver['collision_resolution_steps']} per contact), about "
         f"{max(1, math.ceil(dt / dt_c * (1.0 - 1e-12)))} sub-cycles per fluid step"
     )
-    plan = Plan(dt, steps, warm, int(sched["snapshots"]), t_c, dt_c, tuple(reasons))
+    every, count = _baseline(sched, case.tau_p, dt, warm * steps)
+    plan = Plan(dt, steps, warm, int(sched["snapshots"]), t_c, dt_c, tuple(reasons), every, count)
     plan = Plan(**{**plan.__dict__, "reasons": (*reasons, _schedule_line(plan))})
     return plan
 
 
+def _baseline(
+    sched: Mapping[str, Any], tau_p: float, dt: float, warm_steps: int
+) -> tuple[int, int]:
+    """(steps between, number of) baseline snapshots: ``baseline_snapshots`` evenly spaced
+    up to ``baseline_until_tau`` tau_p, all before the warm-up ends (the first snapshot is
+    then still later); none where the warm-up has too few steps for them."""
+    count = int(sched.get("baseline_snapshots", 3))
+    until = float(sched.get("baseline_until_tau", 0.3)) * tau_p
+    last = min(int(until / dt * (1.0 + 1e-12)), warm_steps - 1)
+    every = last // count if count else 0
+    if every < 1:
+        return 0, 0
+    return every, count
+
+
 def _schedule_line(plan: Plan) -> str:
+    base = (
+        f"{plan.baseline_count} baseline snapshots every {plan.baseline_every} steps (to "
+        f"{plan.baseline_times[-1]:.4g} s), "
+        if plan.baseline_count
+        else "no baseline snapshots (the warm-up is too short), "
+    )
     return (
-        f"schedule: warm-up {plan.warmup_intervals} intervals, then {plan.snapshots} snapshots "
-        f"every {plan.steps_per_snapshot} steps; end time {plan.end_time:.6g} s "
+        f"schedule: {base}warm-up {plan.warmup_intervals} intervals, then {plan.snapshots} "
+        f"snapshots every {plan.steps_per_snapshot} steps; end time {plan.end_time:.6g} s "
         f"({plan.total_steps} steps)"
     )
