@@ -168,4 +168,8 @@ def test_early_homogeneous_eulerian_and_lagrangian_agree_within_their_intervals(
         assert abs(e["ratio"] - lg["ratio"]) <= half, (backend, w, e["ratio"], lg["ratio"], half)
     # the self-induced baseline: below 1 once the filter is wider than a cell
     assert corr.loc[("lagrangian", 1), "ratio"] == pytest.approx(1.0, rel=1e-12)
-    assert corr.loc[("lagrangian", 7), "ratio"] < 0.97
+    # (README: 0.90 for DPMFoam, 0.96 for MPPICFoam at 9-21 d_p, within 0.03)
+    expected = {"dpmfoam": 0.90, "mppic": 0.96}[backend]
+    for w in (3, 5, 7):
+        for method in ("eulerian", "lagrangian"):
+            assert corr.loc[(method, w), "ratio"] == pytest.approx(expected, abs=0.03)

@@ -190,3 +190,68 @@ def test_a_restart_killed_between_the_log_and_the_p_files_is_repaired(tmp_path):
     assert all(openfoam.pressure_jump_in(f) == -1.9 for f in files)
     assert "set to the logged fixedJump" in log.read_text()
     assert "boundaryField" in files[0].read_text() and "zmax" in files[0].read_text()
+
+
+P_FILE = """FoamFile
+{{
+    version     2.0;
+    format      {fmt};
+    class       volScalarField;
+    object      p;
+}}
+dimensions      [0 2 -2 0 0 0 0];
+internalField   uniform 0;
+boundaryField
+{{
+    zmin
+    {{
+        type            fixedJump;
+        patchType       cyclic;
+        jump            {jump}
+        value           uniform 0;
+    }}
+    zmax
+    {{
+        type            fixedJump;
+        patchType       cyclic;
+        value           uniform 0;
+    }}
+}}
+"""
+
+
+@pytest.mark.parametrize("form", ["uniform", "list", "multiline", "binary"])
+def test_every_form_of_the_written_jump_is_read_and_rewritten(tmp_path, form):
+    """reconstructPar writes the jump of an odd cell count split over two ranks as a list of
+    equal values (seen: 225 values on a 15 x 15 patch); ascii, multi-line or binary."""
+    from coarsedrag.readers import openfoam
+
+    n, j = 225, -10.2667686923
+    entry = {
+        "uniform": f"uniform {j};",
+        "list": f"nonuniform List<scalar> {n}(" + " ".join([repr(j)] * n) + ");",
+        "multiline": f"nonuniform List<scalar> \n{n}\n(\n" + "\n".join([repr(j)] * n) + "\n)\n;",
+    }
+    path = tmp_path / "p"
+    if form == "binary":
+        head, tail = P_FILE.format(fmt="binary", jump="@@").split("@@")
+        body = np.full(n, j).astype("<f8").tobytes()
+        path.write_bytes(
+            head.encode() + f"nonuniform List<scalar> {n}(".encode() + body + b");" + tail.encode()
+        )
+    else:
+        path.write_text(P_FILE.format(fmt="ascii", jump=entry[form]))
+    assert openfoam.pressure_jump_in(path) == j
+    openfoam.set_pressure_jump(path, -9.5)
+    assert openfoam.pressure_jump_in(path) == -9.5
+    assert b"zmax" in path.read_bytes() and b"uniform -9.5;" in path.read_bytes()
+
+
+def test_a_varying_jump_is_refused_by_name(tmp_path):
+    from coarsedrag.readers import openfoam
+
+    values = " ".join(["-10.2"] * 4 + ["-10.3"])
+    path = tmp_path / "p"
+    path.write_text(P_FILE.format(fmt="ascii", jump=f"nonuniform List<scalar> 5({values});"))
+    with pytest.raises(openfoam.FoamReadError, match=r"p: the zmin fixedJump is not uniform"):
+        openfoam.pressure_jump_in(path)

@@ -12,7 +12,7 @@ import numpy as np
 import psutil
 import pytest
 
-from coarsedrag import config, snapshot
+from coarsedrag import config, runner, snapshot
 
 from .conftest import needs_openfoam
 
@@ -159,3 +159,31 @@ def test_kill_and_resume_loses_and_duplicates_nothing(tmp_path, whole):
     log = (killed / "results/smoke/logs/simulate/d75_phi0.100.chunk1.log").read_text()
     assert log.count("DPMFoam -parallel") == 2 or log.count("$ DPMFoam") == 2
     assert_same_run(killed, whole)
+
+
+def test_a_solver_that_stops_advancing_is_stopped_and_named(tmp_path):
+    """A stand-in process that prints two time steps and then hangs (as MPPICFoam did at
+    100 % CPU when clumps formed at Courant 1.1): stopped after the stall limit, reported
+    with the case directory, the time and the last Courant number."""
+    import io
+
+    script = tmp_path / "hang.py"
+    script.write_text(
+        "import sys, time\n"
+        "for t in (0.1, 0.2):\n"
+        "    print(f'Time = {t}'); print('Courant Number mean: 0.31 max: 1.1')\n"
+        "    sys.stdout.flush()\n"
+        "    time.sleep(0.05)\n"
+        "time.sleep(120)\n"
+    )
+    log = io.StringIO()
+    start = time.monotonic()
+    with pytest.raises(
+        runner.SolverError,
+        match=r"stalled in .*t = 0\.2 s; last Courant number mean 0\.31, max 1\.1",
+    ):
+        runner._stream(
+            [sys.executable, str(script)], tmp_path, log, 1.0, io.StringIO(), stall=(1.0, 5.0)
+        )
+    assert time.monotonic() - start < 30
+    assert "stopped a stalled solver" in log.getvalue()

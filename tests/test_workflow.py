@@ -125,10 +125,14 @@ def test_smoke_scene_end_to_end(tmp_path):
     assert s.n_particles == case.n_particles
     assert s.extra_attrs["scene"] == "smoke"
     table = pd.read_parquet(res / "corrections" / f"{case.name}.parquet")
-    width1 = table[(table["filter_cells"] == 1) & (table["method"] == "eulerian")]
-    # a filter of one cell is the identity: the correction is 1 in every populated bin
-    live = width1[width1["n_used"] > 0]
-    np.testing.assert_allclose(live["sum_num"] / live["sum_den"], 1.0, rtol=1e-9)
+    table = table[table["form"] == "B"]  # DPMFoam's own Wen & Yu form
+    width1 = table[(table["filter_cells"] == 1) & (table["n_used"] > 0)]
+    # a filter of one cell: the Lagrangian correction is exactly 1 in every populated bin, the
+    # Eulerian one up to the spread of the particle velocities inside a cell
+    lag = width1[width1["method"] == "lagrangian"]
+    np.testing.assert_allclose(lag["sum_force"] / lag["sum_model_force"], 1.0, rtol=1e-12)
+    eul = width1[width1["method"] == "eulerian"]
+    np.testing.assert_allclose(eul["sum_force"] / eul["sum_model_force"], 1.0, atol=1e-2)
     assert (
         (table["count"] + table["n_empty"])
         .groupby([table["method"], table["filter_cells"]])
@@ -145,9 +149,15 @@ def test_smoke_scene_end_to_end(tmp_path):
     assert (res / "figures" / f"{case.name}_phi.png").stat().st_size > 10_000
     summary = json.loads((res / "summary.json").read_text())
     assert {"kappa", "extrapolation", "corrections"} <= set(summary)
-    # identity again, now through the analysis: width-1 Eulerian bins are exactly 1
-    w1 = [r for r in summary["corrections"] if r["method"] == "eulerian" and r["filter_cells"] == 1]
-    assert w1 and all(abs(r["ratio"] - 1) < 1e-9 for r in w1)
+    # identity again, now through the analysis: width-1 Lagrangian bins are exactly 1
+    w1 = [
+        r
+        for r in summary["corrections"]
+        if r["method"] == "lagrangian" and r["filter_cells"] == 1 and r["form"] == "B"
+    ]
+    assert w1 and all(abs(r["ratio"] - 1) < 1e-12 for r in w1)
+    assert summary["formulation"]["resolved_force"] == "solver"
+    assert summary["formulation"]["solver_form"] == "B"
     checked = json.loads((res / "checks" / f"{case.name}.json").read_text())
     assert not checked["steady"] and checked["message"].startswith("WARNING")  # 3 steps only
     assert (res / "figures" / f"{case.name}_checks.png").exists()

@@ -356,6 +356,16 @@ def limit_vs_phi(
             color="C2",
             label=r"Igci & Sundaresan (2011), $\Delta_f \to \infty$",
         )
+        if not any(len(g) for g in rows):
+            ax.text(
+                0.5,
+                0.6,
+                "no reliable bin at the three largest widths:\n"
+                "too few independent filter volumes (a small box, few snapshots)",
+                ha="center",
+                fontsize=8,
+                transform=ax.transAxes,
+            )
         return _finish_limits(fig, ax, title, rows, out_png)
 
 

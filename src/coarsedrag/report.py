@@ -66,10 +66,39 @@ def write_html(
         "img{max-width:100%}figcaption{font-size:90%;color:#333}</style></head><body>",
         f"<h1>coarsedrag report: scene <code>{html.escape(str(cfg['scene']))}</code></h1>",
         f"<p>Written {datetime.now(UTC):%Y-%m-%d %H:%M} UTC. Machine-readable results: "
-        f"<code>{html.escape(str(summary))}</code>. Corrections are ratios of bin sums; "
-        "intervals are 95 % (snapshot bootstrap, inflated for the correlation of snapshots in "
-        "time).</p>",
+        f"<code>{html.escape(str(summary))}</code>.</p>",
     ]
+    info = json.loads(Path(summary).read_text()) if Path(summary).exists() else {}
+    form = info.get("formulation", {})
+    if form:
+        parts.append("<h2>What the coefficients measure</h2><ul>")
+        parts.append(f"<li>Resolved force: {html.escape(str(form.get('resolved', '')))}</li>")
+        parts.append(
+            f"<li>Fine solver's drag form: model {html.escape(str(form.get('solver_form')))}; "
+            f"pressure-gradient terms: {html.escape(str(form.get('pressure_terms')))}</li>"
+        )
+        parts.append(
+            f"<li>Figures normalise by Wen &amp; Yu model {html.escape(str(form.get('figures_form')))}"
+            "; the tables below and summary.json carry both forms (column <code>form</code>: "
+            + "; ".join(f"{k}: {html.escape(v)}" for k, v in form.get("forms", {}).items())
+            + ")</li>"
+        )
+        est = info.get("estimator", {})
+        parts.append(
+            f"<li>Bin value: <code>{html.escape(str(est.get('primary')))}</code> "
+            + "; ".join(
+                f"{html.escape(k)} = {html.escape(v)}" for k, v in est.items() if k != "primary"
+            )
+            + "</li>"
+        )
+        parts.append(f"<li>Intervals: {html.escape(str(info.get('interval', '')))}</li>")
+        parts.append(f"<li>Reliability: {html.escape(str(info.get('reliability', '')))}</li>")
+        base = info.get("baseline", {})
+        parts.append(
+            f"<li>Self-induced baseline: {html.escape(str(base.get('what', '')))}; "
+            f"compared with the paper: {html.escape(str(base.get('compared_with_paper', '')))}"
+            "</li></ul>"
+        )
     from . import scene
 
     warned = scene.warnings(cfg)
@@ -80,6 +109,15 @@ def write_html(
         parts.append("<p><b>Warnings</b> (settings outside what the purpose needs):</p><ul>")
         parts += [f"<li>{html.escape(w)}</li>" for w in warned]
         parts.append("</ul>")
+    base_table = tables.get("baseline")
+    if base_table is not None and len(base_table):
+        parts.append(
+            "<h2>Self-induced-velocity baseline B(Delta_f)</h2><p>The correction of the early, "
+            "still homogeneous snapshots: below 1 because each point particle's force goes "
+            "into its own cell, where its gas velocity is sampled. Corrections divided by it "
+            "are in <code>ratio_over_baseline</code>.</p>"
+        )
+        parts.append(base_table.to_html(index=False, float_format=lambda v: f"{v:.4g}"))
     parts.append("<h2>kappa of 1 - kappa h(phi)</h2>")
     kap = tables.get("kappa")
     if kap is not None and len(kap):
@@ -105,13 +143,26 @@ def write_html(
             "n_p",
             "phi_lo",
             "phi_hi",
+            "form",
             "n_used",
+            "n_effective",
             "ratio",
             "ratio_lo",
             "ratio_hi",
             "force_ratio",
+            "coefficient_ratio",
+            "mean_ratio",
+            "baseline",
+            "ratio_over_baseline",
             "reliable",
         ]
+        cols = [c for c in cols if c in corr]
+        parts.append(
+            "<p>The estimator's sensitivity: <code>force_ratio</code>, "
+            "<code>coefficient_ratio</code> (the paper's) and <code>mean_ratio</code> (the "
+            "authors' code) side by side; <code>ratio</code> with its interval is the primary "
+            "one.</p>"
+        )
         live = corr[corr["n_used"] > 0]
         parts.append(live[cols].to_html(index=False, float_format=lambda v: f"{v:.4g}"))
     parts.append("<h2>Per-case checks: steady state and momentum budget</h2><ul>")

@@ -24,10 +24,57 @@ from .readers import openfoam
 
 TIME_LINE = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
 MOMENTUM_LINE = re.compile(r"^\s*Linear momentum\s*=\s*\(([^)]*)\)")
+COURANT_LINE = re.compile(r"^Courant Number mean:\s*(\S+)\s+max:\s*(\S+)")
+# A solver that prints no new time step for max(STALL_MIN_S, STALL_STEPS x its slowest step
+# so far) is stalled (seen: MPPICFoam at 100 % CPU, no step for 12 minutes, as clumps formed
+# at a Courant number of 1.1) and is stopped; writes of big clouds take many steps' time.
+STALL_MIN_S = 600.0
+STALL_STEPS = 100.0
 
 
 class SolverError(RuntimeError):
     pass
+
+
+class _StallWatch:
+    """Stops ``proc`` when no new time step has come for the stall limit (a thread)."""
+
+    def __init__(self, proc: subprocess.Popen, min_s: float, steps: float) -> None:
+        import threading
+
+        self.proc, self.min_s, self.steps = proc, min_s, steps
+        self.last: float | None = None
+        self.slowest = 0.0
+        self.stalled_for: float | None = None
+        self._done = threading.Event()
+        self._thread = threading.Thread(target=self._watch, daemon=True)
+        self._thread.start()
+
+    @property
+    def limit(self) -> float:
+        return max(self.min_s, self.steps * self.slowest)
+
+    def step(self) -> None:
+        now = time.monotonic()
+        if self.last is not None:
+            self.slowest = max(self.slowest, now - self.last)
+        self.last = now
+
+    def _watch(self) -> None:
+        while not self._done.wait(min(5.0, self.min_s / 4)):
+            if self.last is None or self.proc.poll() is not None:
+                continue
+            idle = time.monotonic() - self.last
+            if idle > self.limit:
+                self.stalled_for = idle
+                self.proc.terminate()  # mpirun forwards it to the ranks
+                if not self._done.wait(10.0) and self.proc.poll() is None:
+                    self.proc.kill()
+                return
+
+    def stop(self) -> None:
+        self._done.set()
+        self._thread.join(timeout=15.0)
 
 
 def foam_env() -> dict[str, str]:
@@ -133,15 +180,19 @@ def _stream(
     progress: TextIO,
     series: Path | None = None,
     since: tuple[float, float] | None = None,
+    stall: tuple[float, float] = (STALL_MIN_S, STALL_STEPS),
 ) -> None:
     """Run ``cmd``, copying its output to ``log``, reporting progress, and (``series``)
     keeping the cloud's per-step "Linear momentum" as rows ``t px py pz``. ``since``
     (simulated time, monotonic clock) is where the ETA counts from when one chunk runs in
-    several legs (the warm-up stop); else from this command's first step."""
+    several legs (the warm-up stop); else from this command's first step. A solver that
+    stops advancing (``stall``: at least seconds, times its slowest step) is stopped and
+    reported with its time and last Courant number; what it wrote stays."""
     log.write(f"$ {' '.join(cmd)}\n")
     log.flush()
     t0, start = since if since is not None else (None, time.monotonic())
     t: float | None = None
+    courant = "not printed"
     last_report = 0.0
     rows = open(series, "a", buffering=1) if series is not None else None
     if rows is not None and rows.tell() == 0:
@@ -150,6 +201,7 @@ def _stream(
         cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=foam_env(), text=True
     ) as proc:
         assert proc.stdout is not None
+        watch = _StallWatch(proc, *stall)
         for line in proc.stdout:
             log.write(line)
             if rows is not None and t is not None:
@@ -157,9 +209,14 @@ def _stream(
                 if mom:
                     rows.write(f"{t!r} {mom.group(1)}\n")
                     continue
+            co = COURANT_LINE.match(line)
+            if co:
+                courant = f"mean {co.group(1)}, max {co.group(2)}"
+                continue
             m = TIME_LINE.match(line)
             if not m:
                 continue
+            watch.step()
             t = float(m.group(1))
             t0 = t if t0 is None else t0
             now = time.monotonic()
@@ -174,8 +231,19 @@ def _stream(
                 )
                 progress.flush()
         proc.wait()
+        watch.stop()
     if rows is not None:
         rows.close()
+    if watch.stalled_for is not None:
+        log.write(f"coarsedrag: stopped a stalled solver after {watch.stalled_for:.0f} s\n")
+        log.flush()
+        raise SolverError(
+            f"{cmd[0]} stalled in {cwd}: no new time step for {watch.stalled_for:.0f} s "
+            f"(limit {watch.limit:.0f} s: {stall[1]:g} x its slowest step, at least "
+            f"{stall[0]:g} s) after t = {t} s; last Courant number {courant}. Stopped; the "
+            "written times are kept. A Courant number near or above 1 means the step is too "
+            "long for the flow (clusters raise the slip): shorten solver.cfl"
+        )
     if proc.returncode != 0:
         raise SolverError(
             f"{cmd[0]} died in {cwd} (exit {proc.returncode}); the run directory is kept, "

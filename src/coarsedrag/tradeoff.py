@@ -68,6 +68,13 @@ def _widths(widths: Sequence[int], scale: float, cells: int) -> list[int]:
     return [w for w in out if w <= cells] or [1]
 
 
+def _widest(cfg: Mapping[str, Any], size_dp: Sequence[float], cell_dp: float) -> int:
+    """The widest filter [cells] a box allows: the box, or a third of its lateral edge for a
+    closure (config.semantic_problems refuses wider ones)."""
+    cells = [round(e / cell_dp) for e in size_dp]
+    return max(1, min(cells[:2]) // 3) if cfg.get("purpose") == "closure" else min(cells)
+
+
 def derived_variants(cfg: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     """The knob variants of ``tradeoff.knobs``, derived from ``cfg`` so each fits the scene."""
     knobs = cfg.get("tradeoff", {}).get("knobs", {})
@@ -89,7 +96,7 @@ def derived_variants(cfg: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
             out["small_box"] = {
                 "domain": {"size_dp": new},
                 "analysis": {
-                    "filter_cells": _widths(ana["filter_cells"], 1.0, round(min(new) / cell))
+                    "filter_cells": _widths(ana["filter_cells"], 1.0, _widest(cfg, new, cell))
                 },
             }
     if "cell_factor" in knobs:
@@ -107,7 +114,7 @@ def derived_variants(cfg: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
                 "domain": {"cell_dp": best},
                 "analysis": {
                     "filter_cells": _widths(
-                        ana["filter_cells"], cell / best, round(min(size) / best)
+                        ana["filter_cells"], cell / best, _widest(cfg, size, best)
                     )
                 },
             }
@@ -460,6 +467,7 @@ def _first(paths: Sequence[str], k: int) -> list[str]:
 def compare_stage(inputs: Any, cfg: Mapping[str, Any], outputs: Any) -> pd.DataFrame:
     """The ``tradeoff_compare`` rule: costs from the benchmark files, errors from the analyses."""
     from . import stages
+
     kinds = variants(cfg)
     overrides = all_variants(cfg)
     gen, run = cpu_seconds(inputs.ref_generate), cpu_seconds(inputs.ref_run)

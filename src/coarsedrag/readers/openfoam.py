@@ -264,31 +264,66 @@ def read_cloud(time_dir: Path, cloud: str = CLOUD) -> CloudData:
     return CloudData(x=x, v=v, ids=ids, d=d)
 
 
-_JUMP = re.compile(rb"(zmin\s*\{[^}]*?jump\s+uniform\s+)([-+0-9.eE]+)(\s*;)", re.S)
+_JUMP_START = re.compile(rb"zmin\s*\{[^}]*?\bjump\s+", re.S)
+_JUMP_UNIFORM = re.compile(rb"uniform\s+([-+0-9.eE]+)\s*;")
+_JUMP_LIST = re.compile(rb"nonuniform\s+List<scalar>\s*(\d+)\s*\(")
 
 
-def _jump_match(p_file: Path) -> tuple[bytes, re.Match[bytes]]:
+def _jump_entry(p_file: Path) -> tuple[bytes, int, int, float]:
+    """(file bytes, start and end of the zmin ``jump`` value, the jump) of a written ``p``.
+
+    OpenFOAM writes the jump ``uniform X`` or, after reconstructPar (seen with an odd cell
+    count split over two ranks), ``nonuniform List<scalar> N(X X ...)``, ascii or binary; a
+    list whose values are not all equal is refused (the drive here is one jump)."""
     raw = Path(p_file).read_bytes()
-    m = _JUMP.search(raw, max(raw.rfind(b"boundaryField"), 0))
-    if m is None:
+    head = _JUMP_START.search(raw, max(raw.rfind(b"boundaryField"), 0))
+    if head is None:
         raise FoamReadError(f"{p_file}: no zmin fixedJump entry")
-    return raw, m
+    at = head.end()
+    m = _JUMP_UNIFORM.match(raw, at)
+    if m is not None:
+        return raw, at, m.end(), float(m.group(1))
+    m = _JUMP_LIST.match(raw, at)
+    if m is None:
+        raise FoamReadError(
+            f"{p_file}: the zmin jump is neither 'uniform X' nor 'nonuniform List<scalar>'"
+        )
+    n, body = int(m.group(1)), m.end()
+    binary = re.search(rb"^\s*format\s+binary\s*;", raw[:2000], re.M) is not None
+    if binary:
+        values = np.frombuffer(raw[body : body + 8 * n], dtype="<f8")
+        close = body + 8 * n
+    else:
+        close = raw.find(b")", body)
+        values = np.array(raw[body:close].split(), dtype=np.float64)
+    end = raw.find(b";", close)
+    if values.size != n or close < 0 or end < 0 or raw[close : close + 1] != b")":
+        raise FoamReadError(f"{p_file}: the zmin jump list is cut (expected {n} values)")
+    lo, hi = float(values.min()), float(values.max())
+    if hi - lo > 1e-9 * max(abs(lo), abs(hi), 1e-300):
+        raise FoamReadError(
+            f"{p_file}: the zmin fixedJump is not uniform ({n} values from {lo:.10g} to "
+            f"{hi:.10g}); coarsedrag drives the box with one jump and cannot read or correct "
+            "a varying one"
+        )
+    return raw, at, end + 1, float(values[0])
 
 
 def pressure_jump_in(p_file: Path) -> float:
-    """The zmin fixedJump written in a ``p`` file (ascii or binary)."""
-    return float(_jump_match(p_file)[1].group(2))
+    """The zmin fixedJump written in a ``p`` file (ascii or binary; uniform, or a list of
+    equal values)."""
+    return _jump_entry(p_file)[3]
 
 
 def set_pressure_jump(p_file: Path, jump: float) -> None:
-    """Rewrite the zmin fixedJump of a written ``p`` (ascii or binary: the boundary entries
-    before the value list are text in both), atomically."""
+    """Rewrite the zmin fixedJump of a written ``p`` as ``uniform jump`` (ascii or binary: the
+    boundary entries are text in both, except a binary list, replaced whole), atomically."""
     from .. import atomic
 
     p_file = Path(p_file)
-    raw, m = _jump_match(p_file)
+    raw, start, end, _ = _jump_entry(p_file)
     with atomic.output(p_file) as tmp:
-        tmp.write_bytes(raw[: m.start(2)] + repr(float(jump)).encode() + raw[m.end(2) :])
+        tmp.write_bytes(raw[:start] + f"uniform {float(jump)!r};".encode() + raw[end:])
 
 
 @dataclass
