@@ -77,8 +77,9 @@ def write_html(
             f"<li>Fine solver's drag form: model {html.escape(str(form.get('solver_form')))}; "
             f"pressure-gradient terms: {html.escape(str(form.get('pressure_terms')))}</li>"
         )
+        shown = html.escape(str(form.get("figures_form")))
         parts.append(
-            f"<li>Figures normalise by Wen &amp; Yu model {html.escape(str(form.get('figures_form')))}"
+            f"<li>Figures normalise by Wen &amp; Yu model {shown}"
             "; the tables below and summary.json carry both forms (column <code>form</code>: "
             + "; ".join(f"{k}: {html.escape(v)}" for k, v in form.get("forms", {}).items())
             + ")</li>"
