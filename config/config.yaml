@@ -65,4 +65,5 @@ tradeoff:               # `snakemake tradeoff`: one knob at a time against the r
     snapshots_factor: 0.5   # fewer snapshots: a shorter run
     parcel_seed_fraction: 0.25  # parcels seeded from a quarter of the particles
     resolved_force: true    # the solver's drag <-> the authors' recomputed convention
+    mppic_surrogates: true  # mppic scenes: MPPICFoam's damping + isotropy models on <-> off
   variants: {}          # extra ones: name -> overrides, e.g. {long_warmup: {schedule: {warmup_tau: 1}}}

@@ -80,6 +80,17 @@ properties:
         type: boolean
         default: true
         description: "dpmfoam/mppic: at each restart (a chunk, a resumed run, and the end of the warm-up, where the run stops once for it), shift the fixedJump when the mixture momentum drifts steadily by more than 0.2 % of the solids' buoyant weight (drive.py; corrections in the run's coarsedrag.drive.json)"
+      mppic:
+        type: object
+        additionalProperties: false
+        description: "MPPICFoam's particle-phase models (backend mppic): the packing stress and the collision surrogates that replace contacts"
+        properties:
+          p_solid: {type: number, minimum: 0, default: 10.0, description: "HarrisCrighton pSolid [Pa]: the particle stress p_s = pSolid phi^beta / max(alpha_packed - phi, eps (1 - phi))"}
+          beta: {type: number, minimum: 0, default: 2.0}
+          alpha_packed: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.6}
+          eps: {type: number, exclusiveMinimum: 0, default: 1.0e-2, description: "keeps the stress finite at packing (OpenFOAM's MPPIC tutorials: 1e-2)"}
+          damping: {enum: [none, relaxation], default: relaxation, description: "relaxation: particle velocities relaxed towards the local mean over a collision time (O'Rourke & Snider 2010)"}
+          isotropy: {enum: [none, stochastic], default: stochastic, description: "stochastic: collisions randomise velocity directions over a collision time (O'Rourke & Snider 2012)"}
       seed: {type: integer, minimum: 0, default: 1}
       packing:
         enum: [liggghts, random]
@@ -174,6 +185,7 @@ properties:
           snapshots_factor: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5}
           parcel_seed_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.25}
           resolved_force: {type: boolean, default: true, description: "the solver's drag <-> the authors' recomputed convention"}
+          mppic_surrogates: {type: boolean, default: true, description: "mppic scenes: MPPICFoam's damping and isotropy models on <-> off"}
       variants:
         type: object
         description: "extra variants: name -> config overrides merged onto the scene"

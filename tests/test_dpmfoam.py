@@ -103,7 +103,8 @@ def test_dpmfoam_runs_and_converts(tmp_path, smoke):
     # phi mapped from the particles conserves their volume exactly (kernel, periodic)
     from coarsedrag import coarsening
 
-    mapped = coarsening.grid_state(snap, "kernel").phi
+    recomputed = coarsening.Convention(resolved_force="recomputed", mapping="kernel")
+    mapped = coarsening.grid_state(snap, recomputed).phi
     exact = snap.n_particles * snap.particle_volume / case.box_volume
     assert mapped.mean() == pytest.approx(exact, rel=1e-12)
     # every particle inside the box
@@ -167,6 +168,9 @@ def test_mppic_variant_runs_from_the_same_generator(tmp_path, smoke):
     tmpl = dpmfoam.write_case(case, cfg, p, tmp_path / "tmpl", x, collisions=False)
     props = (tmpl / "constant/kinematicCloudProperties").read_text()
     assert "collisionModel  none" in props and "HarrisCrighton" in props
+    # the collision surrogates of OpenFOAM's MPPIC tutorials, read by v1912 (the run below)
+    assert "dampingModel    relaxation" in props and "isotropyModel   stochastic" in props
+    assert "nonEquilibrium" in props and "eps             0.01" in props
     runner.run_case(tmpl, tmp_path / "run", tmp_path / "log.txt")
     snap = openfoam.read_snapshot(tmp_path / "run", p.snapshot_times[-1])
     assert snap.backend == "MPPICFoam"

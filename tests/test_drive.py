@@ -111,6 +111,7 @@ def test_a_wrong_drive_is_corrected_between_restart_chunks(tmp_path, capsys):
     mixture momentum is balanced within 1 % of the weight. The snapshot reader uses the
     corrected jump: the periodic pressure part has no ramp after the correction."""
     schedule = {"warmup_tau": 0.2, "snapshot_every_tau": 0.1, "snapshots": 3}
+    schedule["baseline_snapshots"] = 0  # the restarts counted below are the chunks' own
     _, case, p, tmpl = smoke_template(tmp_path / "tmpl", tasks=2, schedule=schedule)
     designed = dpmfoam.pressure_jump(case)
     meta = json.loads((tmpl / "coarsedrag.json").read_text())
@@ -192,7 +193,7 @@ def test_a_restart_killed_between_the_log_and_the_p_files_is_repaired(tmp_path):
     assert "boundaryField" in files[0].read_text() and "zmax" in files[0].read_text()
 
 
-P_FILE = """FoamFile
+P_TEMPLATE = """FoamFile
 {{
     version     2.0;
     format      {fmt};
@@ -234,13 +235,13 @@ def test_every_form_of_the_written_jump_is_read_and_rewritten(tmp_path, form):
     }
     path = tmp_path / "p"
     if form == "binary":
-        head, tail = P_FILE.format(fmt="binary", jump="@@").split("@@")
+        head, tail = P_TEMPLATE.format(fmt="binary", jump="@@").split("@@")
         body = np.full(n, j).astype("<f8").tobytes()
         path.write_bytes(
             head.encode() + f"nonuniform List<scalar> {n}(".encode() + body + b");" + tail.encode()
         )
     else:
-        path.write_text(P_FILE.format(fmt="ascii", jump=entry[form]))
+        path.write_text(P_TEMPLATE.format(fmt="ascii", jump=entry[form]))
     assert openfoam.pressure_jump_in(path) == j
     openfoam.set_pressure_jump(path, -9.5)
     assert openfoam.pressure_jump_in(path) == -9.5
@@ -252,6 +253,6 @@ def test_a_varying_jump_is_refused_by_name(tmp_path):
 
     values = " ".join(["-10.2"] * 4 + ["-10.3"])
     path = tmp_path / "p"
-    path.write_text(P_FILE.format(fmt="ascii", jump=f"nonuniform List<scalar> 5({values});"))
+    path.write_text(P_TEMPLATE.format(fmt="ascii", jump=f"nonuniform List<scalar> 5({values});"))
     with pytest.raises(openfoam.FoamReadError, match=r"p: the zmin fixedJump is not uniform"):
         openfoam.pressure_jump_in(path)

@@ -187,3 +187,15 @@ def test_a_solver_that_stops_advancing_is_stopped_and_named(tmp_path):
         )
     assert time.monotonic() - start < 30
     assert "stopped a stalled solver" in log.getvalue()
+
+
+def test_the_largest_courant_number_printed_is_returned(tmp_path):
+    import io
+
+    script = tmp_path / "steps.py"
+    script.write_text(
+        "for t, co in ((0.1, 0.4), (0.2, 1.3), (0.3, 0.9)):\n"
+        "    print(f'Courant Number mean: 0.2 max: {co}'); print(f'Time = {t}')\n"
+    )
+    got = runner._stream([sys.executable, str(script)], tmp_path, io.StringIO(), 0.3, io.StringIO())
+    assert got == 1.3

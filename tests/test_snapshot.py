@@ -66,3 +66,29 @@ def test_mean_slip(snap):
     eps = 1 - snap.phi
     expect = (eps * snap.u_g[..., 2]).sum() / eps.sum() - snap.v[:, 2].mean()
     assert slip[2] == pytest.approx(expect)
+
+
+def test_export_through_meshio_reads_back_the_same_fields(tmp_path):
+    """`coarsedrag export`: the grid as hexahedra (cell order = the snapshot's C order, each
+    cell's centre where the snapshot puts it) and the particles as vertices, read back by
+    meshio."""
+    import meshio
+
+    from coarsedrag import cli
+
+    s = random_snapshot(seed=3, shape=(3, 4, 5), n=50)
+    path = snapshot.write(tmp_path / "s.h5", s)
+    assert cli.main(["export", str(path), "-o", str(tmp_path / "out.vtu")]) == 0
+    grid = meshio.read(tmp_path / "out.vtu")
+    hexes = grid.cells_dict["hexahedron"]
+    assert hexes.shape == (60, 8)
+    centres = grid.points[hexes].mean(axis=1)
+    expected = (np.indices(s.shape).reshape(3, -1).T + 0.5) * s.spacing + s.origin
+    np.testing.assert_allclose(centres, expected, rtol=1e-12)
+    np.testing.assert_array_equal(grid.cell_data["phi"][0], s.phi.ravel())
+    np.testing.assert_array_equal(grid.cell_data["u_g"][0], s.u_g.reshape(-1, 3))
+    drag = grid.cell_data["drag_density"][0].sum(axis=0) * np.prod(s.spacing)
+    np.testing.assert_allclose(drag, s.f_drag.sum(axis=0), rtol=1e-12)
+    parts = meshio.read(tmp_path / "out.particles.vtu")
+    np.testing.assert_array_equal(parts.points, s.x)
+    np.testing.assert_array_equal(parts.cell_data["v"][0], s.v)

@@ -151,6 +151,8 @@ schedule:
   warmup_tau: 0.02
   snapshot_every_tau: 0.02
   snapshots: 3
+analysis:
+  min_bin_count: 1  # the demo box has too few independent filter volumes for the default
 """
 
 

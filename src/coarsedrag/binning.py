@@ -130,15 +130,18 @@ def corrections(table: pd.DataFrame, min_count: int = 1) -> pd.DataFrame:
     """Normalised corrections of each bin without intervals (``fitting`` adds those):
     ``ratio`` = ``force_ratio`` = sum_force / sum_model_force (the primary estimator),
     ``coefficient_ratio`` = sum_num / sum_den (the paper's), ``mean_ratio`` = sum_ratio /
-    n_used (the authors'); ``reliable`` is False for bins with fewer than ``min_count`` used
-    samples."""
+    n_used (the authors'); none where no sample's slip is above ``min_slip`` (the force ratio
+    of such a bin divides by ~0 too); ``reliable`` is False for bins with fewer than
+    ``min_count`` used samples."""
     out = table.copy()
     with np.errstate(divide="ignore", invalid="ignore"):
         out["coefficient_ratio"] = np.where(
             out["sum_den"] > 0, out["sum_num"] / out["sum_den"], np.nan
         )
         out["force_ratio"] = np.where(
-            out["sum_model_force"] != 0, out["sum_force"] / out["sum_model_force"], np.nan
+            (out["sum_model_force"] != 0) & (out["n_used"] > 0),
+            out["sum_force"] / out["sum_model_force"],
+            np.nan,
         )
         out["mean_ratio"] = np.where(out["n_used"] > 0, out["sum_ratio"] / out["n_used"], np.nan)
         out["ratio"] = out["force_ratio"]

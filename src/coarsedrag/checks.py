@@ -73,6 +73,10 @@ def steady_state(values: Sequence[float], tolerance: float = 0.05) -> tuple[bool
 
 
 MIXTURE_TOLERANCE = 0.01  # of the solids' buoyant weight
+# the largest Courant number the case check accepts without a warning: PIMPLE with one outer
+# corrector and Euler time stepping (the generated cases) is accurate below about 1 (seen:
+# MPPICFoam stalled at a printed maximum of 1.1 as clumps formed)
+COURANT_LIMIT = 1.0
 
 
 def mixture_message(momentum: Mapping[str, Any] | None) -> tuple[float | None, int, str]:

@@ -1,5 +1,6 @@
 """Command line: ``coarsedrag inspect SNAPSHOT.h5``, ``coarsedrag filter SNAPSHOT.h5 ...``,
-``coarsedrag cost SCENE`` and ``coarsedrag balance RUNDIR``."""
+``coarsedrag export SNAPSHOT.h5 -o out.vtu``, ``coarsedrag cost SCENE`` and
+``coarsedrag balance RUNDIR``."""
 
 from __future__ import annotations
 
@@ -105,6 +106,14 @@ def _filter(args: argparse.Namespace) -> int:
     return 0
 
 
+def _export(args: argparse.Namespace) -> int:
+    from . import export, snapshot
+
+    for path in export.export(snapshot.read(args.snapshot), args.output, args.format):
+        print(f"wrote {path}", file=sys.stderr)
+    return 0
+
+
 def _cost(args: argparse.Namespace) -> int:
     from . import config, cost
 
@@ -185,6 +194,11 @@ def main(argv: list[str] | None = None) -> int:
     f.add_argument("--seed-fraction", type=float, default=1.0)
     f.add_argument("--seed", type=int, default=0)
     f.set_defaults(func=_filter)
+    e = sub.add_parser("export", help="a snapshot to VTU (or any meshio format): grid + particles")
+    e.add_argument("snapshot", type=Path)
+    e.add_argument("-o", "--output", required=True, type=Path, help="e.g. out.vtu")
+    e.add_argument("--format", default=None, help="a meshio format name (default: by suffix)")
+    e.set_defaults(func=_export)
     c = sub.add_parser("cost", help="the cost model's core-hours, memory and chunks per case")
     c.add_argument("scene", help="scene name (config/scenes/<name>.yaml) or a config file")
     c.add_argument("--tasks", type=int, default=None, help="MPI ranks per case (override)")

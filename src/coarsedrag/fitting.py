@@ -240,7 +240,7 @@ def ratios(st: Stack, weights: np.ndarray | None = None) -> dict[str, np.ndarray
     with np.errstate(divide="ignore", invalid="ignore"):
         return {
             "coefficient_ratio": np.where(den > 0, num / np.where(den > 0, den, 1), np.nan),
-            "force_ratio": np.where(m != 0, f / np.where(m != 0, m, 1), np.nan),
+            "force_ratio": np.where((m != 0) & (used > 0), f / np.where(m != 0, m, 1), np.nan),
             "mean_ratio": np.where(used > 0, tot("sum_ratio") / np.maximum(used, 1), np.nan),
             "n_used": used,
             "count": tot("count"),

@@ -411,17 +411,28 @@ def limits_by_froude(
 
 
 def checks_figure(
-    times, slip, ratio, tau_p: float, out_png: Path, *, title: str = "", momentum=None
+    times,
+    slip,
+    ratio,
+    tau_p: float,
+    out_png: Path,
+    *,
+    title: str = "",
+    momentum=None,
+    heterogeneity=None,
 ) -> Path:
-    """Mean slip and drag / buoyant weight against t / tau_p (the per-case checks) and, where
-    the run kept it, the mixture momentum in units of (solids' buoyant weight x tau_p): a
-    flat line is a balanced drive, a slope of 1 an imbalance as large as that weight."""
+    """Mean slip and drag / buoyant weight against t / tau_p (the per-case checks), where the
+    run kept it the mixture momentum in units of (solids' buoyant weight x tau_p) (a flat
+    line is a balanced drive, a slope of 1 an imbalance as large as that weight) and, given
+    ``heterogeneity`` (structure.heterogeneity per snapshot), the std of phi at the grid and
+    after box filters over its Poisson value (1: a random suspension; saturated clusters:
+    a plateau well above 1)."""
     t = np.asarray(times) / tau_p
     series = bool(momentum and momentum.get("measured"))
+    het = bool(heterogeneity)
+    rows = 2 + int(series) + int(het)
     with plt.rc_context(STYLE):
-        fig, axes = plt.subplots(
-            3 if series else 2, 1, sharex=True, figsize=(5.0, 6.2 if series else 4.4)
-        )
+        fig, axes = plt.subplots(rows, 1, sharex=True, figsize=(5.0, 2.2 + 1.8 * (rows - 1)))
         a, b = axes[0], axes[1]
         if series and "slip_z" in momentum:
             a.plot(np.asarray(momentum["t"]) / tau_p, momentum["slip_z"], color="C0", lw=0.6,
@@ -457,5 +468,23 @@ def checks_figure(
                     momentum["p_over_weight"]) / tau_p}
             )  # fmt: skip
             plotted = pd.concat([plotted, series_table], ignore_index=True)
+        if het:
+            d = axes[-1]
+            grid = [h["phi_std"] / h["phi_std_poisson"] for h in heterogeneity]
+            d.plot(t, grid, "o-", ms=3, color="k", label="grid")
+            plotted["std_over_poisson_grid"] = np.nan
+            plotted.loc[: len(grid) - 1, "std_over_poisson_grid"] = grid
+            widths = sorted({f["width"] for h in heterogeneity for f in h["filtered"]})
+            for k, w in enumerate(widths):
+                vals = [
+                    next((f["ratio"] for f in h["filtered"] if f["width"] == w), np.nan)
+                    for h in heterogeneity
+                ]
+                d.plot(t, vals, "o-", ms=3, color=f"C{k + 4}", label=f"filter {w} cells")
+                plotted[f"std_over_poisson_w{w}"] = np.nan
+                plotted.loc[: len(vals) - 1, f"std_over_poisson_w{w}"] = vals
+            d.axhline(1.0, color="k", lw=0.8, ls="--")
+            d.set_ylabel(r"std $\phi$ / Poisson")
+            d.legend(fontsize=7, loc="best")
         _save(fig, out_png, plotted)
     return Path(out_png)

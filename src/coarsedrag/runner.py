@@ -181,18 +181,20 @@ def _stream(
     series: Path | None = None,
     since: tuple[float, float] | None = None,
     stall: tuple[float, float] = (STALL_MIN_S, STALL_STEPS),
-) -> None:
+) -> float | None:
     """Run ``cmd``, copying its output to ``log``, reporting progress, and (``series``)
     keeping the cloud's per-step "Linear momentum" as rows ``t px py pz``. ``since``
     (simulated time, monotonic clock) is where the ETA counts from when one chunk runs in
     several legs (the warm-up stop); else from this command's first step. A solver that
     stops advancing (``stall``: at least seconds, times its slowest step) is stopped and
-    reported with its time and last Courant number; what it wrote stays."""
+    reported with its time and last Courant number; what it wrote stays. Returns the
+    largest Courant number the solver printed (None: none printed)."""
     log.write(f"$ {' '.join(cmd)}\n")
     log.flush()
     t0, start = since if since is not None else (None, time.monotonic())
     t: float | None = None
     courant = "not printed"
+    courant_max: float | None = None
     last_report = 0.0
     rows = open(series, "a", buffering=1) if series is not None else None
     if rows is not None and rows.tell() == 0:
@@ -212,6 +214,10 @@ def _stream(
             co = COURANT_LINE.match(line)
             if co:
                 courant = f"mean {co.group(1)}, max {co.group(2)}"
+                try:
+                    courant_max = max(courant_max or 0.0, float(co.group(2)))
+                except ValueError:
+                    pass
                 continue
             m = TIME_LINE.match(line)
             if not m:
@@ -249,6 +255,7 @@ def _stream(
             f"{cmd[0]} died in {cwd} (exit {proc.returncode}); the run directory is kept, "
             "rerun the workflow to resume from the latest complete time"
         )
+    return courant_max
 
 
 def _set_entry(control: Path, key: str, value: str) -> None:
@@ -454,6 +461,7 @@ def run_case(
         baseline = [float(t) for t in meta.get("baseline_times", [])]  # type: ignore[union-attr]
         base_end = baseline[-1] if baseline else 0.0
         dt = float(meta["dt"])  # type: ignore[arg-type]
+        courants: list[float] = []
         for stop in _stops(since[0], warm if correct else 0.0, end_time, base_end):
             # the time the solver restarts from: a decomposed run's own, else the case's
             procs = rundir / "processor0"
@@ -479,11 +487,13 @@ def run_case(
                 launcher = [mpi, "-np", str(tasks)]
                 if mpi.endswith("mpirun"):
                     launcher[1:1] = ["--allow-run-as-root", "--oversubscribe"]
-                _stream([*launcher, app, "-parallel"], rundir, log, end_time, progress, series,
-                        since)  # fmt: skip
+                co = _stream([*launcher, app, "-parallel"], rundir, log, end_time, progress,
+                             series, since)  # fmt: skip
+                courants += [co] if co is not None else []
                 _run(["reconstructPar", "-newTimes"], rundir, log)
             else:
-                _stream([app], rundir, log, end_time, progress, series, since)
+                co = _stream([app], rundir, log, end_time, progress, series, since)
+                courants += [co] if co is not None else []
         written = [t for t, _ in openfoam.time_directories(foam)]
     missing = [
         t
@@ -498,4 +508,5 @@ def run_case(
         "written": written,
         "end_time": end_time,
         "complete": end_time >= full_end * (1 - 1e-12),
+        "courant_max": max(courants) if courants else None,
     }

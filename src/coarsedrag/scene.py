@@ -38,9 +38,13 @@ def physics_summary(cfg: Mapping[str, Any]) -> list[str]:
         "pressure-gradient force"
     )
     if backend == "mppic":
+        mp = solver["mppic"]
         lines.append(
-            "particles: MP-PIC parcels, no collisions: HarrisCrighton particle-stress "
-            "model (no restitution, no friction, no rotation)"
+            "particles: MP-PIC parcels, no contacts: HarrisCrighton particle stress (pSolid "
+            f"{mp['p_solid']:g} Pa, beta {mp['beta']:g}, packed at {mp['alpha_packed']:g}, eps "
+            f"{mp['eps']:g}); collision surrogates: damping {mp['damping']}, isotropy "
+            f"{mp['isotropy']} (restitution {m['restitution']} in their time scales); no "
+            "friction, no rotation"
         )
     else:
         solver_name = "CFDEMcoupling/LIGGGHTS" if backend == "cfdem" else "DPMFoam"

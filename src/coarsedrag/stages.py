@@ -94,6 +94,8 @@ def finish_run(chunks: Sequence[Path], out: Path) -> None:
     from . import runner
 
     summary = {**last, "chunks": len(parts)}
+    seen = [float(p["courant_max"]) for p in parts if p.get("courant_max") is not None]
+    summary["courant_max"] = max(seen) if seen else None
     if "rundir" in last:
         summary["mixture_momentum"] = runner.momentum_summary(Path(str(last["rundir"])))
     atomic.write_json(out, summary)
@@ -529,12 +531,25 @@ def check_case(
 
     case = config.case_by_name(cfg, name)
     snaps = [snapshot.read(p) for p in paths]
-    momentum = None
+    momentum, courant = None, None
     if run_summary is not None:
-        momentum = json.loads(Path(run_summary).read_text()).get("mixture_momentum")
+        run = json.loads(Path(run_summary).read_text())
+        momentum, courant = run.get("mixture_momentum"), run.get("courant_max")
     result = checks.case_checks(snaps, cfg["solver"]["interpolation"], momentum=momentum)
     out = result.to_dict()
     out["case"] = name
+    out["courant_max"] = courant
+    from . import structure
+
+    series = [structure.heterogeneity(s) for s in snaps]
+    out["heterogeneity"] = series
+    out["message"] += structure.summary_line(series)
+    if courant is not None and courant > checks.COURANT_LIMIT:
+        out["message"] = (
+            f"WARNING: the largest Courant number the solver printed was {courant:.3g}, above "
+            f"{checks.COURANT_LIMIT:g} (clusters raise the slip: shorten solver.cfl); "
+            + out["message"]
+        )
     atomic.write_json(out_json, out)
     plotting.checks_figure(
         out["times"],
@@ -544,5 +559,6 @@ def check_case(
         out_png,
         title=f"{name}: {out['message'].split(';')[0][:120]}",
         momentum=momentum,
+        heterogeneity=series,
     )
     return out

@@ -125,6 +125,17 @@ def derived_variants(cfg: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     frac = knobs.get("parcel_seed_fraction")
     if frac is not None and frac != ana["parcel_seed_fraction"]:
         out["seeds"] = {"analysis": {"parcel_seed_fraction": frac}}
+    if knobs.get("mppic_surrogates") and cfg["backend"] == "mppic":
+        mp = cfg["solver"].get("mppic", {})
+        on = mp.get("damping", "relaxation") != "none" or mp.get("isotropy", "stochastic") != "none"
+        out["no_surrogates" if on else "surrogates"] = {
+            "solver": {
+                "mppic": {
+                    "damping": "none" if on else "relaxation",
+                    "isotropy": "none" if on else "stochastic",
+                }
+            }
+        }
     if knobs.get("resolved_force"):
         other = "recomputed" if ana.get("resolved_force", "solver") == "solver" else "solver"
         out[other] = {"analysis": {"resolved_force": other}}

@@ -287,6 +287,7 @@ def _cloud_properties(case: Case, cfg: Mapping[str, Any], collisions: bool) -> d
         sub["dampingModel"] = "none"
         sub["isotropyModel"] = "none"
     else:
+        mp = solver["mppic"]
         sub["collisionModel"] = "none"
         sub["packingModel"] = "implicit"
         sub["implicitCoeffs"] = {
@@ -296,14 +297,31 @@ def _cloud_properties(case: Case, cfg: Mapping[str, Any], collisions: bool) -> d
             "applyGravity": False,
             "particleStressModel": {
                 "type": "HarrisCrighton",
-                "alphaPacked": 0.6,
-                "pSolid": 10.0,
-                "beta": 2.0,
-                "eps": 1.0e-7,
+                "alphaPacked": mp["alpha_packed"],
+                "pSolid": mp["p_solid"],
+                "beta": mp["beta"],
+                "eps": mp["eps"],
             },
         }
-        sub["dampingModel"] = "none"
-        sub["isotropyModel"] = "none"
+        # collision time scales from the packing and the restitution (MPPIC tutorials' models)
+        sub["dampingModel"] = {"none": "none", "relaxation": "relaxation"}[mp["damping"]]
+        if mp["damping"] == "relaxation":
+            sub["relaxationCoeffs"] = {
+                "timeScaleModel": {
+                    "type": "nonEquilibrium",
+                    "alphaPacked": mp["alpha_packed"],
+                    "e": m.restitution,
+                }
+            }
+        sub["isotropyModel"] = mp["isotropy"]
+        if mp["isotropy"] == "stochastic":
+            sub["stochasticCoeffs"] = {
+                "timeScaleModel": {
+                    "type": "isotropic",
+                    "alphaPacked": mp["alpha_packed"],
+                    "e": m.restitution,
+                }
+            }
     return props
 
 

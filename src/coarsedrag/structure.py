@@ -1,0 +1,100 @@
+"""How heterogeneous a snapshot is: the measures that tell clusters from a homogeneous
+suspension and from artefacts (issue "Clusters on a workstation").
+
+* ``std`` of phi at the grid and after box filters of a few widths, each against the
+  Poisson value of a random suspension with the same particles per filter volume
+  (``phi / sqrt(particles per volume)``): clusters are meso-scale, so the test of
+  "clustered" is the filtered phi at widths near v_t^2/g, not the grid-cell spread;
+* the lateral integral length of the two-point correlation of phi' (cells): a structure of
+  many cells, not one (a grid-scale instability collapses into single-cell clumps);
+* the layer-averaged profile phi(z) and whether it is pinned to the jump patch (the end
+  layers z = 0 and z = L_z far from the rest: an artefact of the drive, not a cluster);
+* the domain-mean slip over Wen & Yu's at <phi> (the macroscopic drag reduction).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from . import filtering, physics
+from .snapshot import Snapshot
+
+PINNED_Z = 6.0  # end layers this many Poisson standard deviations from the rest: pinned
+
+
+def correlation_length(phi: np.ndarray) -> float:
+    """Integral length [cells] of the lateral (x, y) two-point correlation r of phi':
+    r(0)/2 + sum of r up to its first zero (trapezoidal; white noise: 0.5 cell)."""
+    f = np.asarray(phi, dtype=float) - float(np.mean(phi))
+    var = float(f.var())
+    if var <= 0:
+        return 0.0
+    spec = np.fft.rfftn(f)
+    ac = np.fft.irfftn(spec * np.conj(spec), s=f.shape, axes=(0, 1, 2)) / f.size / var
+    half = min(f.shape[0], f.shape[1]) // 2 + 1
+    r = 0.5 * (ac[:half, 0, 0] + ac[0, :half, 0])
+    stop = int(np.argmax(r <= 0)) if np.any(r <= 0) else r.size
+    return float(r[:stop].sum() - 0.5)
+
+
+def heterogeneity(snap: Snapshot, widths: Sequence[int] = (3, 5, 7)) -> dict[str, Any]:
+    """The measures of the module docstring for one snapshot (widths that fit the box)."""
+    phi = np.asarray(snap.phi, dtype=float)
+    mean = float(phi.mean())
+    per_cell = snap.n_particles / phi.size
+    poisson = mean / np.sqrt(per_cell) if per_cell > 0 else float("nan")
+    out: dict[str, Any] = {
+        "time": float(snap.time),
+        "phi_std": float(phi.std()),
+        "phi_std_poisson": float(poisson),
+        "filtered": [],
+        "correlation_length_cells": correlation_length(phi),
+    }
+    for w in widths:
+        if w > min(snap.shape) or w % 2 == 0:
+            continue
+        std = float(filtering.box_filter(phi, w).std())
+        ref = poisson / w**1.5
+        out["filtered"].append(
+            {"width": int(w), "std": std, "poisson": float(ref), "ratio": float(std / ref)}
+        )
+    profile = phi.mean(axis=(0, 1))
+    layer_poisson = poisson / np.sqrt(phi.shape[0] * phi.shape[1])
+    ends = np.r_[profile[:2], profile[-2:]]
+    rest = profile[2:-2] if profile.size > 6 else profile
+    z = (float(ends.mean()) - float(rest.mean())) / (layer_poisson / 2.0)
+    out["layer_std"] = float(profile.std())
+    out["layer_std_poisson"] = float(layer_poisson)
+    out["end_layers_z"] = float(z)
+    out["pinned_to_jump"] = bool(abs(z) > PINNED_Z)
+    mat = physics.Material(
+        rho_p=snap.rho_p, rho_g=snap.rho_g, mu_g=snap.mu_g, gravity=abs(float(snap.gravity[2]))
+    )
+    w_ref = physics.wen_yu_terminal_velocity(snap.d_p, mean, mat, model="B")
+    out["slip_over_wen_yu"] = float(snap.mean_slip()[2] / w_ref)
+    return out
+
+
+def summary_line(series: Sequence[dict[str, Any]]) -> str:
+    """One sentence on the last snapshot's heterogeneity (and a pinned profile, if any)."""
+    if not series:
+        return ""
+    last = series[-1]
+    filt = ", ".join(f"{f['ratio']:.1f}x at {f['width']} cells" for f in last["filtered"])
+    text = (
+        f" Heterogeneity at the last snapshot: phi std {last['phi_std']:.3g} "
+        f"({last['phi_std'] / last['phi_std_poisson']:.1f}x Poisson); filtered {filt}; "
+        f"lateral correlation length {last['correlation_length_cells']:.2g} cells; "
+        f"domain-mean slip {last['slip_over_wen_yu']:.2f}x Wen & Yu at <phi>."
+    )
+    pinned = [s for s in series if s["pinned_to_jump"]]
+    if pinned:
+        text = (
+            f" WARNING: the mean-phi profile is pinned to the jump patch in {len(pinned)} "
+            f"snapshot(s) (end layers {pinned[-1]['end_layers_z']:+.1f} Poisson deviations "
+            "from the rest): an artefact of the drive, not a cluster." + text
+        )
+    return text

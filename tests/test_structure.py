@@ -1,0 +1,62 @@
+"""The heterogeneity measures tell a random suspension, meso-scale clusters, single-cell
+clumps and a profile pinned to the jump patch apart."""
+
+import numpy as np
+import pytest
+
+from coarsedrag import structure
+
+from .conftest import random_snapshot
+
+
+def _snap_from_counts(counts, seed=0):
+    """A snapshot whose phi is the cell count of particles placed inside their cells."""
+    rng = np.random.default_rng(seed)
+    s = random_snapshot(seed=seed, shape=counts.shape, n=int(counts.sum()))
+    cells = np.repeat(np.arange(counts.size), counts.ravel().astype(int))
+    ijk = np.array(np.unravel_index(cells, counts.shape)).T
+    s.x = (ijk + rng.random(ijk.shape)) * s.spacing
+    s.phi = counts * s.particle_volume / np.prod(s.spacing)
+    s.v = np.zeros_like(s.x)
+    s.u_g[...] = 0.0
+    s.u_g[..., 2] = 0.1
+    return s
+
+
+def test_a_random_suspension_is_poisson_at_every_width_and_has_no_structure():
+    rng = np.random.default_rng(1)
+    counts = rng.poisson(5.0, size=(24, 24, 48))
+    h = structure.heterogeneity(_snap_from_counts(counts))
+    assert h["phi_std"] / h["phi_std_poisson"] == pytest.approx(1.0, abs=0.05)
+    for f in h["filtered"]:
+        assert f["ratio"] == pytest.approx(1.0, abs=0.15), f
+    assert h["correlation_length_cells"] == pytest.approx(0.5, abs=0.1)  # white noise: half a cell
+    assert not h["pinned_to_jump"]
+
+
+def test_clusters_of_many_cells_are_told_from_single_cell_clumps():
+    rng = np.random.default_rng(2)
+    shape = (24, 24, 48)
+    # meso-scale: a smooth random field ~8 cells across modulating the density
+    noise = rng.standard_normal(shape)
+    k = np.fft.fftfreq(24)[:, None, None] ** 2 + np.fft.fftfreq(24)[None, :, None] ** 2
+    k = k + np.fft.fftfreq(48)[None, None, :] ** 2
+    smooth = np.real(np.fft.ifftn(np.fft.fftn(noise) * np.exp(-k * 8.0**2 * 2)))
+    smooth /= smooth.std()
+    clusters = rng.poisson(5.0 * np.exp(0.8 * smooth))
+    clumps = rng.poisson(5.0 * np.exp(0.8 * rng.standard_normal(shape)))
+    hc = structure.heterogeneity(_snap_from_counts(clusters))
+    hs = structure.heterogeneity(_snap_from_counts(clumps))
+    assert hc["correlation_length_cells"] > 2.0
+    assert hs["correlation_length_cells"] < 0.7
+    assert hc["filtered"][-1]["ratio"] > 5 * hs["filtered"][-1]["ratio"]
+
+
+def test_a_profile_pinned_to_the_jump_patch_is_flagged():
+    rng = np.random.default_rng(3)
+    lam = np.full((15, 15, 60), 5.0)
+    lam[:, :, :2] = 3.0  # a void band at z = 0 (the fixedJump patch) ...
+    lam[:, :, -2:] = 3.0  # ... on both sides of it
+    h = structure.heterogeneity(_snap_from_counts(rng.poisson(lam)))
+    assert h["pinned_to_jump"] and h["end_layers_z"] < -structure.PINNED_Z
+    assert "pinned to the jump patch" in structure.summary_line([h])
