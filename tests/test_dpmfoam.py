@@ -230,3 +230,66 @@ def test_binary_output_reads_as_the_ascii_run(tmp_path, smoke):
     origid.write_bytes(origid.read_bytes()[:-200])
     with pytest.raises(openfoam.FoamReadError, match="origId: binary list of 660 entries"):
         openfoam.read_binary_list(origid, 1, "label")
+
+
+def test_an_odd_cell_count_splits_into_whole_planes_and_keeps_the_drive(tmp_path, smoke):
+    """3 x 3 x 6 cells over 2 ranks: whole planes (1 + 2 along x or y), never a piece of the
+    z-cyclic pair turned into processorCyclic patches (``method simple`` did that: it gives
+    each rank the same number of cells, splitting the middle plane along z, and the fixedJump
+    is lost on those faces); the run's reconstructed jump reads back whatever form
+    reconstructPar wrote it in."""
+    cfg, case = smoke
+    cfg = config.validate(
+        {**cfg, "backend": "mppic", "domain": {"size_dp": [9, 9, 18], "cell_dp": 3},
+         "solver": {**cfg["solver"], "tasks": 2}}
+    )  # fmt: skip
+    case = config.cases(cfg)[0]
+    p = plan.plan_case(case, cfg)
+    x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=1)
+    tmpl = dpmfoam.write_case(case, cfg, p, tmp_path / "tmpl", x, collisions=False)
+    ranks = dpmfoam.decomposition(case.shape, 2)
+    assert ranks[2] == 1 and sorted(ranks) == [1, 1, 2]
+    cells = dpmfoam.cell_decomposition(case.shape, ranks).reshape(case.shape[::-1])
+    assert np.ptp(cells, axis=0).max() == 0  # the same rank all along z
+    runner.run_case(tmpl, tmp_path / "run", tmp_path / "log.txt", tasks=2)
+    for proc in (tmp_path / "run").glob("processor*"):
+        names = (proc / "constant" / "polyMesh" / "boundary").read_text()
+        assert "throughz" not in names, names
+    t = p.snapshot_times[-1]
+    jump = openfoam.pressure_jump_in(openfoam.nearest_time(tmp_path / "run", t, p.dt) / "p")
+    assert jump == pytest.approx(dpmfoam.pressure_jump(case), rel=1e-9)
+    snap = openfoam.read_snapshot(tmp_path / "run", t)
+    assert snap.u_g[..., 2].mean() > 0  # driven
+
+
+def test_two_ranks_on_an_odd_cell_count_grow_no_band_at_the_jump_over_tau_p(tmp_path, smoke):
+    """MPPICFoam, 50 um at <phi> = 0.1, 9 x 9 x 36 cells (27 x 27 x 108 d_p, 15,034
+    particles) for 3 tau_p on one rank and on two (9 cells split 4/5): neither mean-phi
+    profile is pinned to the jump patch (with ``method simple`` the two-rank run of a
+    15-cell box lost the drive on part of the z-cyclic pair and its end layers fell from
+    0.10 to 0.056 by 3 tau_p)."""
+    from coarsedrag import structure
+
+    cfg, _ = smoke
+    base = {
+        **cfg,
+        "backend": "mppic",
+        "cases": [{"d_p": 50e-6, "phi": 0.1}],
+        "domain": {"size_dp": [27, 27, 108], "cell_dp": 3},
+        "schedule": {"warmup_tau": 1, "snapshot_every_tau": 1, "snapshots": 2,
+                     "baseline_snapshots": 0},
+    }  # fmt: skip
+    found = {}
+    for tasks in (1, 2):
+        c = config.validate({**base, "solver": {**cfg["solver"], "tasks": tasks}})
+        case = config.cases(c)[0]
+        p = plan.plan_case(case, c)
+        x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=1)
+        tmpl = dpmfoam.write_case(case, c, p, tmp_path / f"tmpl{tasks}", x, collisions=False)
+        runner.run_case(tmpl, tmp_path / f"run{tasks}", tmp_path / f"log{tasks}", tasks=tasks)
+        snap = openfoam.read_snapshot(tmp_path / f"run{tasks}", p.snapshot_times[-1])
+        found[tasks] = structure.heterogeneity(snap)
+    for tasks, h in found.items():
+        assert not h["pinned_to_jump"], (tasks, h["end_layers_z"])
+    # the same suspension on one rank and two: the same slip within a few per cent
+    assert found[2]["slip_over_wen_yu"] == pytest.approx(found[1]["slip_over_wen_yu"], rel=0.05)

@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from coarsedrag import config, cost, snapshot
+from coarsedrag import config, cost, snapshot, stages
 
 from .conftest import needs_openfoam
 
@@ -126,6 +126,8 @@ def test_smoke_scene_end_to_end(tmp_path):
     assert s.extra_attrs["scene"] == "smoke"
     table = pd.read_parquet(res / "corrections" / f"{case.name}.parquet")
     table = table[table["form"] == "B"]  # DPMFoam's own Wen & Yu form
+    meta = stages.table_metadata(res / "corrections" / case.name / "001.parquet")
+    assert meta["resolved_force"] == "solver" and meta["pressure_terms"] is False
     width1 = table[(table["filter_cells"] == 1) & (table["n_used"] > 0)]
     # a filter of one cell: the Lagrangian correction is exactly 1 in every populated bin, the
     # Eulerian one up to the spread of the particle velocities inside a cell

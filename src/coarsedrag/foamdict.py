@@ -82,3 +82,12 @@ def write_vector_field(path: Path, vectors: np.ndarray, object_name: str | None 
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(f"{header}\n{len(vectors)}\n(\n{body}\n)\n")
     return path
+
+
+def write_label_list(path: Path, labels: np.ndarray, object_name: str | None = None) -> Path:
+    """A ``labelList`` file (e.g. a manual decomposition's cellDecomposition)."""
+    labels = np.asarray(labels, dtype=np.int64)
+    header = dumps({}, object_name or path.name, "labelList").rstrip("\n")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(f"{header}\n{len(labels)}\n(\n" + "\n".join(map(str, labels)) + "\n)\n")
+    return path

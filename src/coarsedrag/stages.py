@@ -194,7 +194,7 @@ def filter_snapshot(path: Path, cfg: Mapping[str, Any], out: Path) -> pd.DataFra
         )
     )
     table = pd.concat(tables, ignore_index=True)
-    _write_table(table, out)
+    _write_table(table, out, {**state.convention.describe(), "estimator_sums": "all three"})
     return table
 
 
@@ -499,9 +499,26 @@ def _write_csv(table: pd.DataFrame, out: Path) -> None:
         table.to_csv(tmp, index=False)
 
 
-def _write_table(table: pd.DataFrame, out: Path) -> None:
+def _write_table(table: pd.DataFrame, out: Path, meta: Mapping[str, Any] | None = None) -> None:
+    """The binned table as Parquet; ``meta`` (the formulation) goes into the file's schema
+    metadata under ``coarsedrag`` (read it with :func:`table_metadata`)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    arrow = pa.Table.from_pandas(table, preserve_index=False)
+    if meta is not None:
+        extra = {b"coarsedrag": json.dumps(dict(meta)).encode()}
+        arrow = arrow.replace_schema_metadata({**(arrow.schema.metadata or {}), **extra})
     with atomic.output(out) as tmp:
-        table.to_parquet(tmp, index=False)
+        pq.write_table(arrow, tmp)
+
+
+def table_metadata(path: Path) -> dict[str, Any]:
+    """The formulation a binned table was made with (empty for older tables)."""
+    import pyarrow.parquet as pq
+
+    raw = (pq.read_schema(path).metadata or {}).get(b"coarsedrag")
+    return json.loads(raw) if raw else {}
 
 
 def picture(path: Path, out: Path, cfg: Mapping[str, Any], name: str) -> Path:

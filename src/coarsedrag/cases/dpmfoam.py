@@ -34,6 +34,23 @@ def pressure_jump(case: Case) -> float:
     return -rho_bar * m.gravity * case.lengths[2] / m.rho_g
 
 
+def cell_decomposition(shape: tuple[int, int, int], ranks: tuple[int, int, int]) -> np.ndarray:
+    """The rank of every cell (blockMesh order: x fastest, then y, then z) for ``ranks``
+    subdomains along x, y, z: whole planes of cells, as many per rank as the cell count
+    allows (15 cells over 2 ranks: 7 and 8).
+
+    Not ``method simple``: it gives every rank the same number of *cells*, so with a cell
+    count the ranks do not divide it splits the middle plane by cell index, i.e. along z,
+    and turns part of the z-cyclic pair into processorCyclic patches where the fixedJump
+    drive is lost (seen: MPPICFoam on 15 x 15 x 60 cells, 2 ranks, grew a void band at the
+    jump patch that one rank did not)."""
+    nx, ny, nz = shape
+    owner = [np.arange(n) * k // n for n, k in zip(shape, ranks, strict=True)]
+    ix, iy, iz = np.meshgrid(*owner, indexing="ij")
+    rank = ix + ranks[0] * (iy + ranks[1] * iz)
+    return np.ascontiguousarray(rank.transpose(2, 1, 0)).ravel()  # x fastest
+
+
 def decomposition(
     shape: tuple[int, int, int], tasks: int, *, split_z: bool = False
 ) -> tuple[int, int, int]:
@@ -375,9 +392,13 @@ def write_case(
         d / "system" / "decomposeParDict",
         {
             "numberOfSubdomains": tasks,
-            "method": "simple",
-            "simpleCoeffs": {"n": decomposition(case.shape, tasks), "delta": 0.001},
+            "method": "manual",
+            "manualCoeffs": {"dataFile": foamdict.Quoted("cellDecomposition")},
         },
+    )
+    foamdict.write_label_list(
+        d / "constant" / "cellDecomposition",
+        cell_decomposition(case.shape, decomposition(case.shape, tasks)),
     )
     foamdict.write(
         d / "constant" / "g",

@@ -151,7 +151,7 @@ def _schedule_line(plan: Plan) -> str:
         f"{plan.baseline_count} baseline snapshots every {plan.baseline_every} steps (to "
         f"{plan.baseline_times[-1]:.4g} s), "
         if plan.baseline_count
-        else "no baseline snapshots (the warm-up is too short), "
+        else "no baseline snapshots (none configured, or no room in the warm-up), "
     )
     return (
         f"schedule: {base}warm-up {plan.warmup_intervals} intervals, then {plan.snapshots} "
