@@ -29,7 +29,21 @@ METHOD_TITLES = {
     "lagrangian": "Lagrangian, fluid coarsening",
     "parcel": "Lagrangian, parcels",
 }
-YLABEL = r"$\langle\bar\beta_z\rangle / \langle\beta_{WY}(\bar\phi, \tilde w)\rangle$"
+# the y label of the correction figures, by the analysis' estimator (fitting.ESTIMATORS)
+YLABELS = {
+    "force_ratio": r"$\Sigma F_z \,/\, \Sigma \beta_{WY}(\bar\phi, \tilde w)\, \tilde w_z$",
+    "coefficient_ratio": (
+        r"$\langle\bar\beta_z\rangle / \langle\beta_{WY}(\bar\phi, \tilde w)\rangle$"
+    ),
+    "mean_ratio": r"$\langle \bar\beta_z / \beta_{WY}(\bar\phi, \tilde w) \rangle$",
+}
+
+
+def _ylabel(table: pd.DataFrame) -> str:
+    est = table["estimator"].iloc[0] if "estimator" in table and len(table) else "force_ratio"
+    return YLABELS.get(str(est), YLABELS["force_ratio"])
+
+
 PHI_LABEL = r"filtered solid fraction $\bar\phi$"
 GREY = "0.6"
 
@@ -156,7 +170,7 @@ def correction_vs_phi(
         ax.set_xlim(0.0, 0.6)
         _ylim(ax, sel["ratio"])
         ax.set_xlabel(PHI_LABEL)
-        ax.set_ylabel(YLABEL)
+        ax.set_ylabel(_ylabel(table))
         ax.set_title(title or METHOD_TITLES.get(method, method), fontsize=9)
         handles, labels = ax.get_legend_handles_labels()
         if v_t is not None:
@@ -211,7 +225,7 @@ def parcel_vs_phi(
             ax.set_xlim(0.0, 0.6)
             _ylim(ax, sel["ratio"])
             ax.set_xlabel(PHI_LABEL)
-            ax.set_ylabel(YLABEL)
+            ax.set_ylabel(_ylabel(table))
             width_dp = sel["filter_dp"].iloc[0] if len(sel) else w
             ax.set_title(rf"$\Delta_f/d_p$ = {width_dp:g}", fontsize=9)
             handles, labels = ax.get_legend_handles_labels()
@@ -289,7 +303,7 @@ def correction_vs_width(
         plotted = pd.concat(rows) if rows else pd.DataFrame(columns=["ratio"])
         _ylim(ax, plotted["ratio"])
         ax.set_xlabel(r"$1 / (\Delta_f/d_p - 3)$")
-        ax.set_ylabel(YLABEL)
+        ax.set_ylabel(_ylabel(corr))
         ax.set_title(
             f"{METHOD_TITLES[method]}: extrapolation to " r"$\Delta_f \to \infty$" "\n" + title,
             fontsize=9,
@@ -359,7 +373,7 @@ def limit_vs_phi(
         if not any(len(g) for g in rows):
             ax.text(
                 0.5,
-                0.6,
+                0.52,
                 "no reliable bin at the three largest widths:\n"
                 "too few independent filter volumes (a small box, few snapshots)",
                 ha="center",
