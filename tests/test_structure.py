@@ -59,4 +59,4 @@ def test_a_profile_pinned_to_the_jump_patch_is_flagged():
     lam[:, :, -2:] = 3.0  # ... on both sides of it
     h = structure.heterogeneity(_snap_from_counts(rng.poisson(lam)))
     assert h["pinned_to_jump"] and h["end_layers_z"] < -structure.PINNED_Z
-    assert "pinned to the jump patch" in structure.summary_line([h])
+    assert "pinned to the jump patch" in structure.summary_line([h, h])

@@ -7,8 +7,9 @@ suspension and from artefacts (issue "Clusters on a workstation").
   "clustered" is the filtered phi at widths near v_t^2/g, not the grid-cell spread;
 * the lateral integral length of the two-point correlation of phi' (cells): a structure of
   many cells, not one (a grid-scale instability collapses into single-cell clumps);
-* the layer-averaged profile phi(z) and whether it is pinned to the jump patch (the end
-  layers z = 0 and z = L_z far from the rest: an artefact of the drive, not a cluster);
+* the layer-averaged profile phi(z) and whether it is pinned to the jump patch (the layers
+  next to z = 0 and z = L_z far from the others, in units of their spread, in most
+  snapshots: an artefact of the drive, not a cluster -- clusters make bands anywhere);
 * the domain-mean slip over Wen & Yu's at <phi> (the macroscopic drag reduction).
 """
 
@@ -22,7 +23,7 @@ import numpy as np
 from . import filtering, physics
 from .snapshot import Snapshot
 
-PINNED_Z = 6.0  # end layers this many Poisson standard deviations from the rest: pinned
+PINNED_Z = 3.0  # end layers this many spreads of the other layers from them: pinned
 
 
 def correlation_length(phi: np.ndarray) -> float:
@@ -65,7 +66,11 @@ def heterogeneity(snap: Snapshot, widths: Sequence[int] = (3, 5, 7)) -> dict[str
     layer_poisson = poisson / np.sqrt(phi.shape[0] * phi.shape[1])
     ends = np.r_[profile[:2], profile[-2:]]
     rest = profile[2:-2] if profile.size > 6 else profile
-    z = (float(ends.mean()) - float(rest.mean())) / (layer_poisson / 2.0)
+    # how far the layers next to the jump patch sit from the others, in units of the spread
+    # of the other layers (never below counting noise): clusters make bands anywhere in z,
+    # a lost drive makes one at the patch, snapshot after snapshot
+    spread = max(float(rest.std()), float(layer_poisson))
+    z = (float(ends.mean()) - float(rest.mean())) / spread
     out["layer_std"] = float(profile.std())
     out["layer_std_poisson"] = float(layer_poisson)
     out["end_layers_z"] = float(z)
@@ -90,11 +95,19 @@ def summary_line(series: Sequence[dict[str, Any]]) -> str:
         f"lateral correlation length {last['correlation_length_cells']:.2g} cells; "
         f"domain-mean slip {last['slip_over_wen_yu']:.2f}x Wen & Yu at <phi>."
     )
-    pinned = [s for s in series if s["pinned_to_jump"]]
-    if pinned:
+    if pinned_profile(series):
+        z = float(np.median([s["end_layers_z"] for s in series]))
         text = (
-            f" WARNING: the mean-phi profile is pinned to the jump patch in {len(pinned)} "
-            f"snapshot(s) (end layers {pinned[-1]['end_layers_z']:+.1f} Poisson deviations "
-            "from the rest): an artefact of the drive, not a cluster." + text
+            " WARNING: the mean-phi profile is pinned to the jump patch (the layers next to "
+            f"it sit {z:+.1f} layer spreads from the others in most snapshots): an artefact "
+            "of the drive (a fixedJump lost on part of the patch?), not a cluster." + text
         )
     return text
+
+
+def pinned_profile(series: Sequence[dict[str, Any]]) -> bool:
+    """A profile pinned to the jump patch in at least half the snapshots, the same way."""
+    flags = [np.sign(s["end_layers_z"]) for s in series if s["pinned_to_jump"]]
+    if not flags:
+        return False
+    return max(flags.count(1.0), flags.count(-1.0)) >= max(1, (len(series) + 1) // 2)
