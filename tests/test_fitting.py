@@ -159,3 +159,54 @@ def test_inverse_variance_weighting_favours_the_precise_bins():
     assert row["weighting"] == "inverse variance"
     assert row["kappa"] != row["kappa_unweighted"]
     assert abs(row["kappa"] - KAPPA) < 0.3 and abs(row["kappa_unweighted"] - KAPPA) < 0.5
+
+
+def test_the_analysis_divides_by_the_baseline_and_carries_its_uncertainty(tmp_path):
+    """Synthetic snapshot tables of the smoke case plus three baseline ones whose correction
+    is 0.9 (+- 10 %) at every width: the analysis reports B, the raw and the divided
+    corrections, and kappa for both; the divided intervals are wider by B's own spread."""
+    import json
+
+    from coarsedrag import config, stages
+
+    cfg = config.validate(config.load("smoke"))
+    name = config.cases(cfg)[0].name
+
+    def write(tables, tag):
+        paths = []
+        for k, t in enumerate(tables):
+            path = tmp_path / tag / f"{k:03d}.parquet"
+            path.parent.mkdir(parents=True, exist_ok=True)
+            t.assign(form="B").to_parquet(path)
+            paths.append(path)
+        return paths
+
+    main = synthetic_tables(6)["case"]
+    rng = np.random.default_rng(0)
+    base = []
+    for t in synthetic_tables(7, snapshots=3)["case"]:
+        b = 0.9 * (1 + 0.1 * rng.standard_normal())
+        base.append(t.assign(sum_force=t["sum_model_force"] * b, sum_num=t["sum_den"] * b))
+    summary = stages.analyse(
+        {name: write(main, "main")},
+        cfg,
+        tmp_path / "out",
+        tmp_path / "summary.json",
+        n_boot=100,
+        baseline_tables={name: write(base, "base")},
+    )
+    corr = pd.read_csv(tmp_path / "out" / "corrections.csv")
+    assert corr["baseline"].between(0.7, 1.1).all() and corr["baseline"].nunique() <= 2 * 6
+    np.testing.assert_allclose(corr["ratio_over_baseline"], corr["ratio"] / corr["baseline"])
+    kap = pd.read_csv(tmp_path / "out" / "kappa.csv")
+    assert set(kap["baseline_divided"]) == {True, False}
+    ext = pd.read_csv(tmp_path / "out" / "extrapolation.csv")
+    raw = ext[~ext["baseline_divided"]].set_index(["phi_lo"])
+    div = ext[ext["baseline_divided"]].set_index(["phi_lo"])
+    rel_raw = (raw["intercept_hi"] - raw["intercept_lo"]) / raw["intercept"].abs()
+    rel_div = (div["intercept_hi"] - div["intercept_lo"]) / div["intercept"].abs()
+    assert (rel_div > rel_raw).mean() > 0.9  # B's spread widens the divided intervals
+    assert (
+        summary["baseline"]["measured"] and "divided" in summary["baseline"]["compared_with_paper"]
+    )
+    assert json.loads((tmp_path / "summary.json").read_text())["baseline"]["values"]

@@ -199,3 +199,32 @@ def test_the_largest_courant_number_printed_is_returned(tmp_path):
     )
     got = runner._stream([sys.executable, str(script)], tmp_path, io.StringIO(), 0.3, io.StringIO())
     assert got == 1.3
+
+
+@needs_openfoam
+@pytest.mark.solver
+def test_baseline_snapshots_are_written_across_a_chunk_that_ends_before_them(tmp_path):
+    """The smoke case with 3 baseline snapshots every 3 steps (steps 3, 6, 9), a warm-up of
+    10 steps and a snapshot interval of 2: a restart chunk ending at step 2 (before the
+    baseline ends, and not one of its multiples) still writes its end, and the resumed run
+    writes every baseline time, the warm-up's end and the snapshot, each once."""
+    from coarsedrag import runner as run_mod
+
+    from .conftest import smoke_template
+
+    schedule = {"warmup_tau": 0.05, "snapshot_every_tau": 0.01, "snapshots": 1}
+    schedule |= {"baseline_snapshots": 3, "baseline_until_tau": 0.3}
+    _, case, p, tmpl = smoke_template(tmp_path / "tmpl", tasks=1, schedule=schedule)
+    assert (p.baseline_every, p.baseline_count, p.steps_per_snapshot) == (3, 3, 2)
+    run, log = tmp_path / "run", tmp_path / "log.txt"
+    first = run_mod.run_case(tmpl, run, log, until=2 * p.dt)
+    assert any(abs(t - 2 * p.dt) < 0.5 * p.dt for t in first["written"]), first["written"]
+    done = run_mod.run_case(tmpl, run, log)
+    steps = sorted(round(t / p.dt) for t in done["written"])
+    for wanted in [*p.baseline_steps, p.warmup_intervals * p.steps_per_snapshot, *p.snapshot_steps]:
+        assert steps.count(wanted) == 1, (wanted, steps)
+    from coarsedrag import stages
+
+    cfg = config.load("smoke")
+    cfg["schedule"] = schedule
+    assert stages.baseline_keys(config.validate(cfg), case) == ["b01", "b02", "b03"]

@@ -181,7 +181,7 @@ def semantic_problems(cfg: Mapping[str, Any]) -> list[str]:
                 f"analysis.filter_cells.{i}: width {width} cells is wider than a third of the "
                 f"lateral box ({min(cells[:2])} cells): its filtered fields are dominated by the "
                 "periodic images, so a closure (purpose: closure) may not use it; widths up "
-                f"to {int(min(cells[:2]) // 3)} cells are allowed"
+                f"to {(int(min(cells[:2]) // 3) - 1) | 1} cells are allowed"
             )
     if len(set(ana["filter_cells"])) != len(ana["filter_cells"]):
         problems.append("analysis.filter_cells: widths repeat")

@@ -137,16 +137,23 @@ def integrated_autocorrelation_time(series: np.ndarray) -> float:
 
 
 def correlation_time(st: Stack) -> float:
-    """Largest integrated autocorrelation time (in snapshots) of the cases' global
-    force-ratio series."""
+    """Largest integrated autocorrelation time (in snapshots) of the cases' box-wide force-ratio
+    series, one series per (method, form) (their forces have different units: N/m^3 per cell,
+    N per particle, so they are never summed together)."""
     longest = 0.5
-    for c in np.unique(st.case_of_snapshot):
-        cols = st.case_of_snapshot == c
-        f = st.values["sum_force"][:, cols].sum(0)
-        m = st.values["sum_model_force"][:, cols].sum(0)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            series = np.where(m != 0, f / m, 0.0)
-        longest = max(longest, integrated_autocorrelation_time(series))
+    groups = (
+        st.keys.groupby(["method", "form"]).indices
+        if "form" in st.keys
+        else {"all": np.arange(len(st.keys))}
+    )
+    for rows in groups.values():
+        for c in np.unique(st.case_of_snapshot):
+            cols = st.case_of_snapshot == c
+            f = st.values["sum_force"][rows][:, cols].sum(0)
+            m = st.values["sum_model_force"][rows][:, cols].sum(0)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                series = np.where(m != 0, f / m, 0.0)
+            longest = max(longest, integrated_autocorrelation_time(series))
     return longest
 
 
@@ -329,7 +336,9 @@ def extrapolate(corr: pd.DataFrame, reps: np.ndarray, level: float = 0.95) -> pd
     if "form" not in corr:
         corr = corr.assign(form="A")
     for key, g in corr.groupby(group_keys, sort=True):
-        g = g.sort_values("filter_dp")
+        # the abscissa 1/(Delta_f/d_p - 3) needs filters wider than 3 d_p (one 3 d_p cell
+        # is no coarsening at all: its correction is 1 by construction)
+        g = g[g["filter_dp"] > 3.0 + 1e-9].sort_values("filter_dp")
         if len(g) < 3:
             continue
         g = g.iloc[-3:]
@@ -403,6 +412,8 @@ def fit_kappa(
         kappa = float(np.sum(w * h * (1 - intercepts)) / np.sum(w * h**2))
         kappa_plain = float(np.sum(h * (1 - intercepts)) / np.sum(h**2))
         kb = ((w * h) @ (1 - ib[:, good])) / np.sum(w * h**2)
+        if "tau_int" in g:  # the correlation time of the bins in this fit, not of every row
+            interval = Interval(float(g["tau_int"].max()), interval.n_snapshots, interval.level)
         klo, khi = interval.bounds(np.asarray(kappa), kb) if kb.size > 1 else (np.nan, np.nan)
         rows.append(
             dict(zip(["method", "form", "direction", "n_p"], key, strict=True))

@@ -416,15 +416,19 @@ def _time_dirs_at(rundir: Path, t: float, dt: float) -> list[Path]:
     return found
 
 
-def _stops(latest: float, warm: float, end_time: float, baseline: float = 0.0) -> list[float]:
-    """Where the solver, now at ``latest``, stops on the way to ``end_time``: there, first
-    at the last baseline snapshot ``baseline`` (written more often until then) and at the
-    end of the warm-up ``warm`` (when the run is before them), so that the drive is
-    corrected before the first snapshot. Nothing when the run is already at ``end_time``."""
+def _stops(
+    latest: float, warm: float, end_time: float, baseline: Sequence[float] = ()
+) -> list[float]:
+    """Where the solver, now at ``latest``, stops on the way to ``end_time``: there, first at
+    the last baseline snapshot it reaches (``baseline``: their times; they are written more
+    often, so that leg ends on one of them) and at the end of the warm-up ``warm`` (when the
+    run is before them), so that the drive is corrected before the first snapshot. Nothing
+    when the run is already at ``end_time``."""
     if latest >= end_time * (1 - 1e-9):
         return []
-    out = []
-    for t in (baseline, warm):
+    reached = [t for t in baseline if t <= end_time * (1 + 1e-9)]
+    out: list[float] = []
+    for t in (reached[-1] if reached else 0.0, warm):
         if 0 < t and latest < t * (1 - 1e-9) and t < end_time * (1 - 1e-9) and t not in out:
             out.append(t)
     return [*out, end_time]
@@ -462,7 +466,7 @@ def run_case(
         base_end = baseline[-1] if baseline else 0.0
         dt = float(meta["dt"])  # type: ignore[arg-type]
         courants: list[float] = []
-        for stop in _stops(since[0], warm if correct else 0.0, end_time, base_end):
+        for stop in _stops(since[0], warm if correct else 0.0, end_time, baseline):
             # the time the solver restarts from: a decomposed run's own, else the case's
             procs = rundir / "processor0"
             where = procs if tasks > 1 and not cfdem and procs.is_dir() else foam
@@ -471,8 +475,8 @@ def run_case(
                 correct_drive(rundir, latest, log)
             control = foam / "system" / "controlDict"
             _set_end_time(control, stop)
-            if baseline:  # the baseline leg writes every baseline_every steps
-                early = stop <= base_end + 0.5 * dt
+            if baseline:  # a leg ending on a baseline time writes every baseline_every steps
+                early = any(abs(stop - t) <= 0.5 * dt for t in baseline)
                 _set_write_interval(
                     control,
                     int(meta["baseline_every" if early else "steps_per_snapshot"]),  # type: ignore[call-overload]

@@ -251,37 +251,53 @@ def formulation(cfg: Mapping[str, Any]) -> dict[str, Any]:
     }
 
 
-def baseline_table(tables: Mapping[str, Sequence[pd.DataFrame]], estimator: str) -> pd.DataFrame:
+def baseline_table(
+    tables: Mapping[str, Sequence[pd.DataFrame]],
+    estimator: str,
+    *,
+    n_boot: int = 400,
+    seed: int = 1,
+) -> tuple[pd.DataFrame, np.ndarray]:
     """The self-induced-velocity baseline B(Delta_f) per (method, form, direction, n_p,
     width) from early, still homogeneous snapshots: the estimator over every phi bin
-    together, with the spread of its per-snapshot values."""
+    together, with the spread of its per-snapshot values; and its bootstrap replicates
+    (rows x n_boot, the baseline snapshots resampled), so that dividing by B carries B's
+    uncertainty into the divided corrections' intervals."""
     from . import fitting
 
     frames = [t for snaps in tables.values() for t in snaps]
     keys = ["method", "form", "direction", "n_p", "filter_cells", "filter_dp"]
-    per = []
-    for i, t in enumerate(frames):
-        g = t.groupby(keys, as_index=False)[list(fitting.RATIO_SUMS)].sum()
-        g["snapshot"] = i
-        per.append(g)
-    allp = pd.concat(per, ignore_index=True)
-    tot = allp.groupby(keys, as_index=False)[list(fitting.RATIO_SUMS)].sum()
-    with np.errstate(divide="ignore", invalid="ignore"):
+    sums = ["sum_force", "sum_model_force", "sum_num", "sum_den", "sum_ratio", "n_used"]
+    per = [
+        t.groupby(keys, as_index=True)[list(fitting.RATIO_SUMS)].sum().sort_index() for t in frames
+    ]
+    index = per[0].index
+    stacked = {c: np.stack([p[c].reindex(index, fill_value=0).to_numpy(float) for p in per], 1)
+               for c in fitting.RATIO_SUMS}  # fmt: skip
 
-        def value(g: pd.DataFrame) -> np.ndarray:
+    def value(weights: np.ndarray) -> np.ndarray:  # weights (snapshots, k) -> (rows, k)
+        t = {c: stacked[c] @ weights for c in sums}
+        with np.errstate(divide="ignore", invalid="ignore"):
             return {
-                "force_ratio": g["sum_force"] / g["sum_model_force"],
-                "coefficient_ratio": g["sum_num"] / g["sum_den"],
-                "mean_ratio": g["sum_ratio"] / g["n_used"],
-            }[estimator].to_numpy(float)
+                "force_ratio": t["sum_force"] / t["sum_model_force"],
+                "coefficient_ratio": t["sum_num"] / t["sum_den"],
+                "mean_ratio": t["sum_ratio"] / t["n_used"],
+            }[estimator]
 
-        tot["baseline"] = value(tot)
-        allp["value"] = value(allp)
-    spread = allp.groupby(keys)["value"].agg(["std", "count"]).reset_index()
-    out = tot[keys + ["baseline"]].merge(spread, on=keys)
-    out = out.rename(columns={"std": "baseline_sd_snapshots", "count": "baseline_snapshots"})
-    out["phi_mean"] = (tot["sum_phi"] / tot["count"].where(tot["count"] > 0)).to_numpy()
-    return out
+    n = len(per)
+    rng = np.random.default_rng(seed)
+    picks = rng.integers(0, n, size=(n_boot, n))
+    boot = np.zeros((n, n_boot))
+    for r in range(n_boot):
+        np.add.at(boot[:, r], picks[r], 1.0)
+    out = index.to_frame(index=False)
+    out["baseline"] = value(np.ones((n, 1)))[:, 0]
+    each = value(np.eye(n))
+    out["baseline_sd_snapshots"] = np.std(each, axis=1, ddof=1) if n > 1 else np.nan
+    out["baseline_snapshots"] = n
+    count = stacked["count"].sum(1)
+    out["phi_mean"] = np.where(count > 0, stacked["sum_phi"].sum(1) / np.maximum(count, 1), np.nan)
+    return out, value(boot)
 
 
 def analyse(
@@ -325,15 +341,31 @@ def analyse(
         )
         variants = [(False, corr, reps)]
         if group in base_groups:
-            base = baseline_table(base_groups[group], estimator)
-            b = corr[keys].merge(base[keys + ["baseline"]], on=keys, how="left")["baseline"]
-            corr["baseline"] = b.to_numpy()
-            corr["ratio_over_baseline"] = corr["ratio"] / corr["baseline"]
+            base, base_reps = baseline_table(base_groups[group], estimator, n_boot=n_boot)
+            at = (
+                corr[keys]
+                .merge(base[keys].assign(_b=np.arange(len(base))), on=keys, how="left")["_b"]
+                .to_numpy()
+            )
+            found = ~np.isnan(at.astype(float))
+            b = np.full(len(corr), np.nan)
+            b[found] = base["baseline"].to_numpy()[at[found].astype(int)]
+            b_reps = np.full((len(corr), reps.shape[1]), np.nan)
+            b_reps[found] = base_reps[at[found].astype(int)]
+            corr["baseline"] = b
+            corr["ratio_over_baseline"] = corr["ratio"] / b
+            # the divided corrections: their replicates divide by B's own (the baseline
+            # snapshots resampled), so the interval carries B's uncertainty too
             divided = corr.copy()
-            scale = corr["baseline"].to_numpy(float)
-            for col in ("ratio", "ratio_lo", "ratio_hi"):
-                divided[col] = corr[col] / scale
-            variants.append((True, divided, reps / scale[:, None]))
+            divided["ratio"] = corr["ratio"] / b
+            div_reps = reps / b_reps
+            interval = fitting.Interval(
+                corr["tau_int"].to_numpy(float), int(corr["snapshots"].iloc[0])
+            )
+            divided["ratio_lo"], divided["ratio_hi"] = interval.bounds(
+                divided["ratio"].to_numpy(float), div_reps
+            )
+            variants.append((True, divided, div_reps))
             base.insert(0, "group", group)
             base_all.append(base)
         for divided_flag, c, r in variants:
