@@ -1,0 +1,101 @@
+"""The numbers the README quotes for a clustered scene, from its results (or the copies
+committed under bench/figures/): the heterogeneity series of the case check, the baseline,
+the corrections at the widest filter against the baseline, Eulerian against Lagrangian, the
+n_p dependence, the Delta_f -> infinity values against the paper's 1 - 3.1 h(phi) and kappa.
+
+    .venv/bin/python bench/clusters_summary.py [results/clusters] [--copy bench/figures]
+
+``--copy`` also copies the small outputs (summary.json, the check JSON, the analysis CSVs,
+the figures) to that directory, prefixed with the scene name.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+from coarsedrag import correlations
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("results", type=Path, nargs="?", default=Path("results/clusters"))
+    ap.add_argument("--copy", type=Path, default=None)
+    args = ap.parse_args()
+    res = args.results
+    scene = res.name
+    summary = json.loads((res / "summary.json").read_text())
+    checks = sorted((res / "checks").glob("*.json"))
+    for path in checks:
+        info = json.loads(path.read_text())
+        print(f"== {info['case']}: {info['message']}")
+        print(
+            "t/tau_p  std/Poisson(grid)  filtered/Poisson (w: ratio)  corr.length  slip/WY  pinned"
+        )
+        for h in info["heterogeneity"]:
+            filt = " ".join(f"{f['width']}:{f['ratio']:.2f}" for f in h["filtered"])
+            print(f"{h['time']:.4g} s  {h['phi_std'] / h['phi_std_poisson']:.2f}  {filt}  "
+                  f"{h['correlation_length_cells']:.2f}  {h['slip_over_wen_yu']:.2f}  "
+                  f"{h['pinned_to_jump']}")  # fmt: skip
+        print(f"largest Courant number printed: {info.get('courant_max')}")
+    corr = pd.read_csv(res / "analysis" / "corrections.csv")
+    base = pd.read_csv(res / "analysis" / "baseline.csv")
+    for form in ("B", "A"):
+        print(f"\n== Wen & Yu model {form}")
+        b = base[(base["form"] == form) & (base["n_p"] == 1)]
+        print("baseline B(Delta_f):", {f"{m}@{w:g}": round(v, 3) for m, w, v in
+              zip(b["method"], b["filter_dp"], b["baseline"], strict=True)})  # fmt: skip
+        c = corr[(corr["form"] == form) & corr["reliable"].astype(bool)]
+        widest = c["filter_dp"].max()
+        for target in (0.05, 0.1, 0.2, 0.3):
+            at = c[(c["phi_lo"] <= target) & (c["phi_hi"] > target)]
+            rows = []
+            for (method, n_p), g in at.groupby(["method", "n_p"]):
+                g = g.sort_values("filter_dp")
+                cells = zip(g["filter_dp"], g["ratio"], g["ratio_lo"], g["ratio_hi"], strict=True)
+                values = ", ".join(
+                    f"{w:g} d_p {r:.3f} [{lo:.3f}, {hi:.3f}]" for w, r, lo, hi in cells
+                )
+                rows.append(f"{method}{'' if method != 'parcel' else n_p}: {values}")
+            if rows:
+                print(f"phi_f ~ {target}: " + " | ".join(rows))
+        print(f"widest reliable filter {widest:g} d_p")
+    ext = pd.read_csv(res / "analysis" / "extrapolation.csv")
+    kap = pd.read_csv(res / "analysis" / "kappa.csv")
+    print("\n== Delta_f -> infinity (Eulerian, reliable bins) against 1 - 3.1 h(phi)")
+    for (form, divided), g in ext[(ext["method"] == "eulerian") & ext["reliable"]].groupby(
+        ["form", "baseline_divided"]
+    ):
+        paper = correlations.parmentier_correction(g["phi_mean"].to_numpy(), 3.1, 0.587)
+        print(f"model {form}, {'/ baseline' if divided else 'raw'}: " + ", ".join(
+            f"phi {p:.3f}: {i:.3f} [{lo:.3f}, {hi:.3f}] (paper {q:.3f})" for p, i, lo, hi, q in zip(
+                g["phi_mean"], g["intercept"], g["intercept_lo"], g["intercept_hi"], paper,
+                strict=True)))  # fmt: skip
+    print("\n== kappa")
+    cols = ["method", "form", "n_p", "baseline_divided", "kappa", "kappa_lo", "kappa_hi",
+            "kappa_unweighted", "n_bins"]  # fmt: skip
+    print(
+        kap[cols].to_string(index=False, float_format=lambda v: f"{v:.3g}") if len(kap) else "none"
+    )
+    print(f"\nintervals: {summary['interval']}")
+    if args.copy is not None:
+        out = args.copy
+        out.mkdir(parents=True, exist_ok=True)
+        shutil.copy(res / "summary.json", out / f"{scene}_summary.json")
+        for path in checks:
+            shutil.copy(path, out / f"{scene}_{path.name}")
+        for name in ("corrections", "extrapolation", "kappa", "baseline"):
+            shutil.copy(res / "analysis" / f"{name}.csv", out / f"{scene}_{name}.csv")
+        for png in (res / "figures").glob("*.png"):
+            shutil.copy(png, out / f"{scene}_{png.name}")
+        print(f"copied to {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
