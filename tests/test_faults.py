@@ -81,7 +81,9 @@ def test_output_errors_name_the_file_and_keep_the_old_result(tmp_path, monkeypat
     def full(*args, **kwargs):
         raise OSError(errno.ENOSPC, "No space left on device")
 
-    monkeypatch.setattr(pd.DataFrame, "to_parquet", full)
+    import pyarrow.parquet as pq
+
+    monkeypatch.setattr(pq, "write_table", full)  # the writer stages._write_table calls
     with pytest.raises(atomic.OutputError, match=r"table.parquet: no space left on the device"):
         stages._write_table(pd.DataFrame({"a": [2.0]}), out)
     assert out.read_bytes() == before

@@ -82,6 +82,7 @@ def test_homogeneous_suspension_slip_and_momentum_budget(tmp_path):
     from coarsedrag import checks, filtering
 
     schedule = {"warmup_tau": 1.5, "snapshot_every_tau": 0.25, "snapshots": 2}
+    schedule["baseline_snapshots"] = 0  # this test is about the steady slip
     _, case, p, tmpl = smoke_template(tmp_path / "tmpl", tasks=2, schedule=schedule)
     runner.run_case(tmpl, tmp_path / "run", tmp_path / "log.txt", tasks=2)
     expected = _wen_yu_slip(case, case.phi)
