@@ -217,7 +217,8 @@ def test_workflow_faults(tmp_path):
     figures.mkdir(parents=True, exist_ok=True)
     if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=16k", "tmpfs", str(figures)],
                       capture_output=True).returncode != 0:  # fmt: skip
-        return
+        pytest.skip("the kill-and-unlock part passed; its full-disk part needs a tmpfs mount, "
+                    "which this machine does not allow")  # fmt: skip
     try:
         full = subprocess.run(_smoke(tmp_path, "figures"), env=env, capture_output=True,
                               text=True)  # fmt: skip

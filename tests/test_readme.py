@@ -1,0 +1,80 @@
+"""Every command README.md shows in a ``bash`` block is run as printed: Snakemake commands as
+dry runs (``-n`` appended: a real run is the demo or a cluster study), ``make`` targets with
+``make -n`` (``make test`` is what runs this very test), the ``coarsedrag`` commands for real
+on a synthetic snapshot and a real (smoke-sized) DPMFoam run put where the README's paths
+point. ``SNAPSHOT.h5`` (the README's placeholder) is that snapshot. Snakemake's ``--report``
+needs a finished run: the smoke scene is run first and the command given its configfile."""
+
+from __future__ import annotations
+
+import os
+import re
+import shlex
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from coarsedrag import runner, snapshot
+
+from .conftest import needs_openfoam, random_snapshot, smoke_template
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def readme_commands() -> list[str]:
+    text = (ROOT / "README.md").read_text()
+    out = []
+    for block in re.findall(r"```bash\n(.*?)```", text, re.S):
+        for line in block.splitlines():
+            cmd = re.split(r"\s+#", line, maxsplit=1)[0].strip()
+            if cmd:
+                out.append(cmd)
+    return out
+
+
+def test_the_readme_shows_commands():
+    cmds = readme_commands()
+    assert "make run" in cmds and "make test" in cmds
+    assert any(c.startswith(".venv/bin/coarsedrag balance") for c in cmds)
+
+
+@pytest.fixture(scope="module")
+def workdir(tmp_path_factory):
+    """A directory that looks like the project root after `make run`: the project's files
+    linked in, the demo's snapshot path holding a snapshot, its run path a real run."""
+    d = tmp_path_factory.mktemp("readme")
+    for name in (".venv", "Snakefile", "rules", "scripts", "envs", "profiles", "config", "src"):
+        (d / name).symlink_to(ROOT / name)
+    snap = random_snapshot(seed=1, shape=(8, 8, 16), n=1000)  # the demo's grid
+    snapshot.write(d / "results/demo/snapshots/d75_phi0.100/003.h5", snap)
+    snapshot.write(d / "SNAPSHOT.h5", snap)
+    return d
+
+
+@needs_openfoam
+@pytest.mark.solver
+@pytest.mark.parametrize("command", readme_commands())
+def test_every_readme_command_runs_as_printed(command, workdir, tmp_path):
+    args = shlex.split(command)
+    env = {**os.environ, "WM_PROJECT_DIR": "/usr/share/openfoam"}
+    if args[0] == "make":
+        r = subprocess.run(["make", "-n", *args[1:]], cwd=ROOT, capture_output=True, text=True)
+    else:
+        if "--report" in args:  # a report needs a finished run: the smoke scene's, made here
+            smoke = ["--configfile", "config/scenes/smoke.yaml"]
+            done = subprocess.run(
+                [args[0], "-c2", *smoke], cwd=workdir, capture_output=True, text=True, env=env
+            )
+            assert done.returncode == 0, done.stderr[-1500:]
+            args += smoke
+        elif args[0].endswith("snakemake"):
+            args.append("-n")
+        if "balance" in args and not (workdir / args[-1]).exists():
+            _, _, _, tmpl = smoke_template(
+                tmp_path / "tmpl", tasks=1, schedule={"warmup_tau": 0.004,
+                "snapshot_every_tau": 0.004, "snapshots": 1}
+            )  # fmt: skip
+            runner.run_case(tmpl, workdir / args[-1], tmp_path / "log.txt")
+        r = subprocess.run(args, cwd=workdir, capture_output=True, text=True, env=env, timeout=600)
+    assert r.returncode == 0, (command, r.stdout[-1500:], r.stderr[-1500:])
