@@ -131,8 +131,9 @@ def corrections(table: pd.DataFrame, min_count: int = 1) -> pd.DataFrame:
     ``ratio`` = ``force_ratio`` = sum_force / sum_model_force (the primary estimator),
     ``coefficient_ratio`` = sum_num / sum_den (the paper's), ``mean_ratio`` = sum_ratio /
     n_used (the authors'); none where no sample's slip is above ``min_slip`` (the force ratio
-    of such a bin divides by ~0 too); ``reliable`` is False for bins with fewer than
-    ``min_count`` used samples."""
+    of such a bin divides by ~0 too). ``reliable`` here is the raw count rule (``n_used >=
+    min_count``, for a quick look at one table); the analysis uses the effective count of
+    independent filter volumes instead (``fitting.effective_count``)."""
     out = table.copy()
     with np.errstate(divide="ignore", invalid="ignore"):
         out["coefficient_ratio"] = np.where(

@@ -480,11 +480,18 @@ def figures(analysis_dir: Path, cfg: Mapping[str, Any], outdir: Path) -> list[Pa
     form = primary_form(cfg)
     corr = corr[corr["form"] == form]
     ext, kap = ext[ext["form"] == form], kap[kap["form"] == form] if len(kap) else kap
-    divided = bool(ext["baseline_divided"].any())
     ext_raw = ext[~ext["baseline_divided"].astype(bool)]
-    ext = ext[ext["baseline_divided"].astype(bool) == divided]
-    if len(kap):
-        kap = kap[kap["baseline_divided"].astype(bool) == divided]
+
+    def chosen(frame: pd.DataFrame) -> pd.DataFrame:
+        """Per group: the baseline-divided rows where the group has a baseline, else raw."""
+        if frame.empty:
+            return frame
+        flag = frame["baseline_divided"].astype(bool)
+        has = flag.groupby(frame["group"]).transform("any")
+        return frame[flag == has]
+
+    ext, kap = chosen(ext), chosen(kap) if len(kap) else kap
+    divided = bool(ext["baseline_divided"].astype(bool).any())
     form_label = f"Wen & Yu model {form}" + (", / self-induced baseline" if divided else "")
     outdir = Path(outdir)
     made = []

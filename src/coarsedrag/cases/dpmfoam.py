@@ -320,25 +320,24 @@ def _cloud_properties(case: Case, cfg: Mapping[str, Any], collisions: bool) -> d
                 "eps": mp["eps"],
             },
         }
-        # collision time scales from the packing and the restitution (MPPIC tutorials' models)
-        sub["dampingModel"] = {"none": "none", "relaxation": "relaxation"}[mp["damping"]]
-        if mp["damping"] == "relaxation":
-            sub["relaxationCoeffs"] = {
+
+        # collision surrogates with time scales from the packing and the restitution (the
+        # MPPIC tutorials' models); each model's dictionary only where it is switched on
+        def time_scale(kind: str) -> dict[str, Any]:
+            return {
                 "timeScaleModel": {
-                    "type": "nonEquilibrium",
+                    "type": kind,
                     "alphaPacked": mp["alpha_packed"],
                     "e": m.restitution,
                 }
             }
+
+        sub["dampingModel"] = mp["damping"]
+        if mp["damping"] == "relaxation":
+            sub["relaxationCoeffs"] = time_scale("nonEquilibrium")
         sub["isotropyModel"] = mp["isotropy"]
         if mp["isotropy"] == "stochastic":
-            sub["stochasticCoeffs"] = {
-                "timeScaleModel": {
-                    "type": "isotropic",
-                    "alphaPacked": mp["alpha_packed"],
-                    "e": m.restitution,
-                }
-            }
+            sub["stochasticCoeffs"] = time_scale("isotropic")
     return props
 
 
