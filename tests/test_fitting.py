@@ -154,11 +154,29 @@ def test_too_few_snapshots_are_said_and_one_degree_of_freedom_gets_no_interval()
 
 
 def test_inverse_variance_weighting_favours_the_precise_bins():
-    _, ext, kap = run(5)
-    row = kap.iloc[0]
-    assert row["weighting"] == "inverse variance"
-    assert row["kappa"] != row["kappa_unweighted"]
-    assert abs(row["kappa"] - KAPPA) < 0.3 and abs(row["kappa_unweighted"] - KAPPA) < 0.5
+    """Two bins: a precise one at the true 1 - kappa h, a noisy one biased by +0.3. The
+    weighted kappa follows the precise bin, the unweighted one is pulled by the biased one."""
+    phi = np.array([0.1, 0.3])
+    h = correlations.parmentier_h(phi)
+    sigma = np.array([0.002, 0.2])
+    intercept = 1 - KAPPA * h + np.array([0.0, 0.3])
+    rng = np.random.default_rng(0)
+    eps = rng.standard_normal((2, 400))
+    # three width rows per bin, equal values: each bin's replicate intercept is its row value
+    reps = np.repeat(intercept[:, None] + sigma[:, None] * eps, 3, axis=0)
+    ext = pd.DataFrame(
+        {
+            "method": "eulerian", "form": "B", "direction": "z", "n_p": 1,
+            "phi_lo": phi - 0.01, "phi_hi": phi + 0.01, "phi_mean": phi,
+            "intercept": intercept, "intercept_sd": sigma, "tau_int": 0.5,
+            "widths_dp": "9,15,21", "reliable": True, "_rows": [(0, 1, 2), (3, 4, 5)],
+        }
+    )  # fmt: skip
+    kap = fitting.fit_kappa(ext, reps, fitting.Interval(0.5, 20)).iloc[0]
+    assert kap["weighting"] == "inverse variance"
+    assert kap["kappa"] == pytest.approx(KAPPA, rel=0.01)
+    assert abs(kap["kappa_unweighted"] - KAPPA) > 10 * abs(kap["kappa"] - KAPPA)
+    assert kap["kappa_lo"] < KAPPA < kap["kappa_hi"]
 
 
 def test_the_analysis_divides_by_the_baseline_and_carries_its_uncertainty(tmp_path):

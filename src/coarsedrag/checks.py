@@ -147,6 +147,11 @@ def case_checks(
             f"{100 * drift:.1f} % over the snapshots); drag / buoyant weight - 1 at the last "
             f"snapshot = {100 * budget:+.2f} %: lengthen the warm-up"
         )
+    if snaps and snaps[0].backend == "MPPICFoam":
+        msg += (
+            " (MP-PIC: its particle stress carries part of the weight where the suspension is "
+            "dense, so the drag alone need not; the mixture-momentum balance is the check)"
+        )
     rate, corrections, sentence = mixture_message(momentum)
     return CaseChecks(
         times, slips, ratios, steady, drift, budget, msg + "." + sentence, rate, corrections
