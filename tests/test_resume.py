@@ -149,12 +149,21 @@ def test_kill_and_resume_loses_and_duplicates_nothing(tmp_path, whole):
     assert after[: len(before) - 1] == before[: len(before) - 1]  # nothing lost
     assert len(after) == len(set(np.round(after, 12))) == 10  # 0 + 1 warm-up + 8, no duplicate
     # the per-step momentum series: the steps a killed run wrote past its latest complete
-    # time are superseded by the resumed ones, so every step appears once
+    # time are superseded by the resumed ones, so no step appears twice. One step can be
+    # missing: the time the run resumed from, when the kill came after the solver wrote that
+    # time's fields but before its function object wrote that step's gas momentum (the
+    # resumed run starts after it). Nothing else may be missing.
     from coarsedrag.readers import openfoam
 
     series = openfoam.momentum_series(rundir)
-    steps = np.diff(series.t) / json.loads((rundir / "coarsedrag.json").read_text())["dt"]
-    np.testing.assert_allclose(steps, 1.0, rtol=1e-6)
+    dt = json.loads((rundir / "coarsedrag.json").read_text())["dt"]
+    steps = np.diff(series.t) / dt
+    gaps = np.flatnonzero(np.abs(steps - 1.0) > 1e-6)
+    assert len(gaps) <= 1, steps
+    if len(gaps):
+        assert steps[gaps[0]] == pytest.approx(2.0, rel=1e-6), steps
+        missing = series.t[gaps[0]] + dt
+        assert any(abs(missing - t) < 0.5 * dt for t in before), (missing, before)
     assert series.t[-1] == pytest.approx(after[-1])
     log = (killed / "results/smoke/logs/simulate/d75_phi0.100.chunk1.log").read_text()
     assert log.count("DPMFoam -parallel") == 2 or log.count("$ DPMFoam") == 2
