@@ -8,8 +8,8 @@ to the jump patch, the domain-mean slip over Wen & Yu at <phi>.
 
 Prints one table row per setting and snapshot time and writes ``mppic_clustering.csv``.
 Defaults: 50 um, <phi> = 0.1, a 45 x 45 x 180 d_p box (2 x 2 x 8 v_t^2/g; 15 x 15 x 60
-cells of 3 d_p; 69,614 particles), 12 tau_p, a snapshot every tau_p. About 5 minutes per
-setting on one core of the development machine.
+cells of 3 d_p; 69,614 particles), 12 tau_p, a snapshot every tau_p. Not yet run as a
+whole (the README quotes none of its output); each setting is minutes of one core.
 """
 
 from __future__ import annotations

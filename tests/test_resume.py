@@ -217,8 +217,6 @@ def test_baseline_snapshots_are_written_across_a_chunk_that_ends_before_them(tmp
     10 steps and a snapshot interval of 2: a restart chunk ending at step 2 (before the
     baseline ends, and not one of its multiples) still writes its end, and the resumed run
     writes every baseline time, the warm-up's end and the snapshot, each once."""
-    from coarsedrag import runner as run_mod
-
     from .conftest import smoke_template
 
     schedule = {"warmup_tau": 0.05, "snapshot_every_tau": 0.01, "snapshots": 1}
@@ -226,9 +224,9 @@ def test_baseline_snapshots_are_written_across_a_chunk_that_ends_before_them(tmp
     _, case, p, tmpl = smoke_template(tmp_path / "tmpl", tasks=1, schedule=schedule)
     assert (p.baseline_every, p.baseline_count, p.steps_per_snapshot) == (3, 3, 2)
     run, log = tmp_path / "run", tmp_path / "log.txt"
-    first = run_mod.run_case(tmpl, run, log, until=2 * p.dt)
+    first = runner.run_case(tmpl, run, log, until=2 * p.dt)
     assert any(abs(t - 2 * p.dt) < 0.5 * p.dt for t in first["written"]), first["written"]
-    done = run_mod.run_case(tmpl, run, log)
+    done = runner.run_case(tmpl, run, log)
     steps = sorted(round(t / p.dt) for t in done["written"])
     for wanted in [*p.baseline_steps, p.warmup_intervals * p.steps_per_snapshot, *p.snapshot_steps]:
         assert steps.count(wanted) == 1, (wanted, steps)
