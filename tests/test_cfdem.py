@@ -31,6 +31,7 @@ MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe"]
 def paper_scaled(phi: float = 0.3, tasks: int = 2) -> dict:
     """The paper scene shrunk to a 12 x 12 x 24 d_p box and a few steps."""
     cfg = config.load("paper")
+    cfg["backend"] = "cfdem"  # the paper scene runs DPMFoam by default
     cfg["purpose"] = "validation"  # a shrunk box: not a closure (filters up to a third of it)
     cfg["domain"]["size_dp"] = [12, 12, 24]
     cfg["schedule"] = {"warmup_tau": 0.004, "snapshot_every_tau": 0.004, "snapshots": 2}

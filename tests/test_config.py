@@ -160,6 +160,7 @@ def test_non_finite_and_huge_numbers_are_refused(demo):
 
 def test_binary_output_is_refused_for_cfdem_only():
     cfg = config.load("paper")
+    cfg["backend"] = "cfdem"
     cfg["solver"]["write_format"] = "binary"
     with pytest.raises(config.ConfigError, match="binary is read for dpmfoam and mppic only"):
         config.validate(cfg)

@@ -13,6 +13,7 @@ import pandas as pd
 import pytest
 
 from coarsedrag import config, cost, snapshot, stages
+from coarsedrag.cases import dpmfoam
 
 from .conftest import needs_openfoam
 
@@ -58,7 +59,8 @@ def test_paper_dry_run_lists_the_whole_study_fast(tmp_path):
     estimates = {c.name: cost.estimate_case(c, cfg) for c in config.cases(cfg)}
     assert counts["generate_case"] == 9 and counts["finish_run"] == 9
     assert counts["run_solver"] == sum(e.chunks for e in estimates.values()) > 9
-    assert counts["convert_snapshot"] == 9 * 20 and counts["filter_snapshot"] == 9 * 20
+    # 20 snapshots and 3 baseline snapshots per case (dpmfoam writes the baseline leg)
+    assert counts["convert_snapshot"] == 9 * 23 and counts["filter_snapshot"] == 9 * 23
     assert counts["analyse"] == 1 and counts["draw_picture"] == 9 and counts["check_case"] == 9
     assert counts["aggregate_case"] == 9
     # the solver jobs carry the cost model's runtime and memory, 256 srun tasks, 1 cpu each
@@ -74,7 +76,12 @@ def test_paper_dry_run_lists_the_whole_study_fast(tmp_path):
         assert "mpi=srun" in res.group(1) and "tasks=256" in res.group(1)
         assert "cpus_per_task=1" in res.group(1)
     assert "Group job post" in out  # per-snapshot jobs grouped
-    assert elapsed < 20.0
+    assert counts["total"] == sum(v for k, v in counts.items() if k != "total") == 513  # README
+    # DPMFoam (the default backend here): 256 ranks as x/y columns, z never split
+    assert cfg["backend"] == "dpmfoam"
+    for c in config.cases(cfg):
+        assert dpmfoam.decomposition(c.shape, 256) == (16, 16, 1)
+    assert elapsed < 20.0  # the README's "about 4 s" is a measured figure, not this bound
 
 
 def job_counts(text: str) -> dict[str, int]:

@@ -15,6 +15,11 @@ default-resources:
 # run_solver's runtime and mem_mb_per_cpu come from the cost model (coarsedrag cost <scene>),
 # runtime doubling on each retry; its MPI launcher here is srun
 set-resources:
+  # dpmfoam/mppic pack the particles here (serial LIGGGHTS): a generous allowance for the
+  # paper's 31.7 M particles, not a measured figure (the largest packing run here is 220 k)
+  generate_case:
+    mem_mb_per_cpu: 64000
+    runtime: 1440
   run_solver:
     mpi: srun
     cpus_per_task: 1
