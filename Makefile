@@ -1,4 +1,5 @@
-# coarsedrag: `make run` runs the demo scene end to end; `make test` runs every check.
+# coarsedrag: `make run` runs the clusters-small scene end to end (MP-PIC: clusters form);
+# `make test` runs every check. `make run SCENE=demo` runs the DPMFoam demo instead.
 # Both install what is missing first (Debian packages, a pinned virtualenv) and are quiet
 # when everything is already there.
 
@@ -10,6 +11,7 @@ STAMP := $(VENV)/.installed
 # libgl1, libegl1, libxrender1: what VTK needs to render the pictures off-screen
 APT_PACKAGES := openfoam liggghts openmpi-bin libgl1 libegl1 libxrender1
 CORES ?= 2
+SCENE ?= clusters-small
 export WM_PROJECT_DIR ?= /usr/share/openfoam
 export PYTHONDONTWRITEBYTECODE := 1
 
@@ -36,7 +38,8 @@ $(STAMP): requirements.lock pyproject.toml
 	@touch $@
 
 run: install
-	$(SNAKEMAKE) --cores $(CORES) --printshellcmds --show-failed-logs
+	$(SNAKEMAKE) --cores $(CORES) --printshellcmds --show-failed-logs \
+	  --configfile config/scenes/$(SCENE).yaml
 
 lint: install
 	$(VENV)/bin/ruff check src tests scripts bench
