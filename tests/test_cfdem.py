@@ -174,11 +174,13 @@ def test_liggghts_init_packs_the_exact_count_at_phi_0_3(generated):
     assert np.array_equal(frame.columns["id"], np.arange(1, case.n_particles + 1))
 
 
-def _fake_cfd_times(out: Path, meta: dict, case) -> None:
-    """CFD time directories at the snapshot times: voidfraction from the particles of the
-    matching dump (as CFDEM's centre model does) and a gas velocity field -- the stand-in for
-    cfdemSolverPimple, which cannot run here."""
+def _fake_cfd_times(out: Path, meta: dict, case) -> dict[float, tuple[np.ndarray, np.ndarray]]:
+    """CFD time directories at the snapshot times, a STAND-IN for cfdemSolverPimple (which
+    cannot run here): voidfraction from the particles of the matching dump (as CFDEM's centre
+    model does) and a made-up gas velocity. Returns {time: (phi, u_g)} as written, so the
+    test checks that the reader returns them unchanged -- nothing about CFDEM's physics."""
     shape, spacing = case.shape, np.asarray(case.lengths) / np.asarray(case.shape)
+    written = {}
     for t in meta["snapshot_times"]:
         frame = liggghts.read_frame(cfdem_reader.dump_for_time(out, meta, t))
         x = np.mod(frame.vector("x", "y", "z"), case.lengths)
@@ -188,6 +190,7 @@ def _fake_cfd_times(out: Path, meta: dict, case) -> None:
         rng = np.random.default_rng(1)
         u = np.zeros((*shape, 3))
         u[..., 2] = 0.3 + 0.05 * rng.standard_normal(shape)
+        written[t] = (phi, u)
         tdir = out / "CFD" / f"{t:.12g}"
         flat = lambda a: np.swapaxes(a, 0, 2).reshape(-1, *a.shape[3:])  # noqa: E731
         n = int(np.prod(shape))
@@ -212,9 +215,14 @@ def _fake_cfd_times(out: Path, meta: dict, case) -> None:
                 },
                 cls=cls,
             )
+    return written
 
 
 def test_real_liggghts_output_flows_through_the_analysis(generated, tmp_path):
+    """Real LIGGGHTS particles (the generated run input without its coupling) and stand-in
+    gas fields in CFDEM's layout: the particles must come from the dumps unchanged, the gas
+    fields must be read back exactly as written, and the snapshot must go through filtering
+    and aggregation. What the coupled solver's gas would be is not tested (it cannot run)."""
     cfg, case, out = generated
     if not (out / "DEM" / cfdem.RESTART).is_file():
         test_liggghts_init_packs_the_exact_count_at_phi_0_3(generated)
@@ -234,7 +242,7 @@ def test_real_liggghts_output_flows_through_the_analysis(generated, tmp_path):
     )
     assert r.returncode == 0, r.stdout[-1500:]
     assert len(liggghts.frames(out / meta["dump"])) == p.total_steps // p.steps_per_snapshot + 1
-    _fake_cfd_times(out, meta, case)
+    written = _fake_cfd_times(out, meta, case)
     paths = []
     for k in (1, 2):
         path = stages.convert(out, k, tmp_path / f"{k:03d}.h5", scene="paper-scaled")
@@ -244,12 +252,11 @@ def test_real_liggghts_output_flows_through_the_analysis(generated, tmp_path):
         frame = liggghts.read_frame(cfdem_reader.dump_for_time(out, meta, snap.time))
         assert np.allclose(snap.x, np.mod(frame.vector("x", "y", "z"), case.lengths), atol=1e-15)
         assert np.array_equal(snap.v, frame.vector("vx", "vy", "vz"))
-        # mapped from the particles, the domain mean phi is N V_p / V_box
-        assert (
-            abs(snap.phi.mean() - case.n_particles * np.pi / 6 * case.d_p**3 / case.box_volume)
-            < 1e-12
-        )
-        assert np.isfinite(snap.f_drag).all() and (snap.f_drag[:, 2] > 0).mean() > 0.9
+        # the stand-in gas fields come back as written (cell order, orientation, precision)
+        phi_w, u_w = written[meta["snapshot_times"][k - 1]]
+        np.testing.assert_allclose(snap.phi, phi_w, rtol=0, atol=1e-14)
+        np.testing.assert_allclose(snap.u_g, u_w, rtol=1e-14, atol=0)
+        assert np.isfinite(snap.f_drag).all()
         table = stages.filter_snapshot(path, cfg, tmp_path / f"{k:03d}.parquet")
         assert set(table["method"]) >= {"eulerian", "lagrangian", "parcel"}
         assert (table["count"] > 0).any()

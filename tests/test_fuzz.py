@@ -4,6 +4,7 @@ import copy
 
 import h5py
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -57,17 +58,14 @@ def test_fuzzed_configs_are_accepted_or_refused_clearly(edits):
         assert config.cases(out)  # a config that passes yields usable cases
 
 
-@settings(
-    max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+@pytest.mark.parametrize(
+    "target",
+    ["fields/phi", "fields/u_g", "fields/p_g", "particles/x", "particles/v", "particles/id"],
 )
-@given(
-    target=st.sampled_from(
-        ["fields/phi", "fields/u_g", "fields/p_g", "particles/x", "particles/v", "particles/id"]
-    ),
-    kind=st.sampled_from(["nan", "shape", "dtype", "outside", "delete"]),
-)
-def test_fuzzed_snapshots_are_refused_by_name(tmp_path_factory, target, kind):
-    path = tmp_path_factory.mktemp("s") / "s.h5"
+@pytest.mark.parametrize("kind", ["nan", "shape", "dtype", "outside", "delete"])
+def test_damaged_snapshots_are_refused_by_name(tmp_path, target, kind):
+    """Every one of the 30 (dataset, damage) pairs."""
+    path = tmp_path / "s.h5"
     snapshot.write(path, random_snapshot(n=50), paraview=False)
     with h5py.File(path, "a") as h5:
         data = h5[target][...]

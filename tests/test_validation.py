@@ -52,7 +52,7 @@ def test_single_particle_settles_at_the_wen_yu_terminal_velocity(tmp_path):
         ijk = np.floor(s.x[0] / s.spacing).astype(int)
         slips.append(s.u_g[tuple(ijk)][2] - s.v[0, 2])
         assert s.n_particles == 1 and np.all((s.x >= 0) & (s.x < s.lengths))
-    assert slips[-1] == pytest.approx(expected, rel=0.02)
+    assert slips[-1] == pytest.approx(expected, rel=0.005)  # README: 0.2 % (seen)
     assert slips[0] == pytest.approx(slips[-1], rel=0.02)  # settled, not still accelerating
     # Schiller-Naumann with the voidage of one particle: a little below the Stokes value
     assert expected < case.v_t
@@ -122,7 +122,7 @@ def test_homogeneous_suspension_slip_and_momentum_budget(tmp_path):
     np.add.at(per_cell, (ijk[:, 0], ijk[:, 1], ijk[:, 2]), drag[:, 2])
     # per cell less closely: during the step's collision sub-cycles particles change cells
     rms = np.sqrt(np.mean((per_cell - transfer[..., 2]) ** 2) / np.mean(transfer[..., 2] ** 2))
-    assert rms < 0.2, rms
+    assert rms < 0.1, rms  # README: 7 % (seen), tested below 10 %
 
 
 # The corners of the parameter space run through the whole chain in tests/test_extremes.py.
