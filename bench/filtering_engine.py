@@ -4,8 +4,9 @@ A synthetic snapshot the size of the paper's largest (80 x 80 x 320 cells, 31.5 
 particles at <phi> = 0.3) with a clustered phi field: particles are drawn cell by cell with
 probability proportional to a smoothed random field. Prints wall time and peak memory per
 stage, then the same work the straightforward way (scipy.ndimage.uniform_filter,
-RegularGridInterpolator, cKDTree) on a subset of the particles, scaled to the full count,
-and the speed ratios.
+RegularGridInterpolator, cKDTree): the grid filtering and the tree build in full, the
+per-particle work on a random subset of the particles scaled to the full count (the only
+part that scales with it), and the speed ratios.
 
     .venv/bin/python bench/filtering_engine.py                 # paper scale
     .venv/bin/python bench/filtering_engine.py --particles 2e6 # quicker
@@ -14,6 +15,7 @@ and the speed ratios.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import platform
 import resource
@@ -25,7 +27,7 @@ from scipy import ndimage
 from scipy.interpolate import RegularGridInterpolator
 from scipy.spatial import cKDTree
 
-from coarsedrag import binning, coarsening
+from coarsedrag import binning, checks, coarsening
 from coarsedrag.snapshot import Snapshot
 
 
@@ -56,7 +58,7 @@ def synthetic(n: int, shape=(80, 80, 320), d_p=75e-6, seed=0) -> Snapshot:
     u_g += 0.02 * rng.standard_normal(u_g.shape)
     v = 0.05 * rng.standard_normal((n, 3))
     v[:, 2] -= 0.2
-    return Snapshot(
+    snap = Snapshot(
         time=0.0,
         d_p=d_p,
         rho_p=1500.0,
@@ -74,6 +76,8 @@ def synthetic(n: int, shape=(80, 80, 320), d_p=75e-6, seed=0) -> Snapshot:
         backend="synthetic",
         source="bench",
     )
+    # the drag the solver would have applied (Wen & Yu B, cell values): the default path
+    return dataclasses.replace(snap, f_drag=checks.solver_drag(snap, "cell"))
 
 
 def timed(label: str, fn):
@@ -105,8 +109,8 @@ def main() -> None:
         small, [3], edges, parcel_sizes=(8,), state=coarsening.grid_state(small)
     )
     state, t_map = timed(
-        "map particles to cells (kernel, 4 quantities)",
-        lambda: coarsening.grid_state(snap, "kernel"),
+        "particles to cells (phi u_s and the solver's drag)",
+        lambda: coarsening.grid_state(snap),
     )
     _, t_eul = timed(
         f"Eulerian, {len(args.widths)} widths",
@@ -117,9 +121,7 @@ def main() -> None:
     )
     _, t_lag = timed(
         f"Lagrangian, {len(args.widths)} widths",
-        lambda: coarsening.lagrangian_tables(
-            snap, args.widths, edges, state=state, resolved="cell"
-        ),
+        lambda: coarsening.lagrangian_tables(snap, args.widths, edges, state=state),
     )
     total = t_map + t_eul + t_lag
     print(f"{'=> Eulerian + Lagrangian':<52} {total:9.1f} s")
@@ -132,23 +134,23 @@ def main() -> None:
                 args.widths,
                 edges,
                 state=state,
-                resolved="cell",
                 parcel_sizes=(args.parcel_size,),
             ),
         )
-    # the straightforward way, on a subset, scaled by particle count
+    # the straightforward way: the grid work (filtering every field at every width) done
+    # once, in full; the particle work (interpolation, neighbour queries) measured on a random
+    # subset of the particles (random, so that the subset is not spatially sorted and gets
+    # no cache advantage) and scaled by particle count, the only part that scales with it
     m = min(n, int(args.baseline_particles))
     scale = n / m
-    xs = snap.x[:m]
+    pick = np.sort(np.random.default_rng(1).choice(n, size=m, replace=False))
+    xs = snap.x[pick]
     h = snap.spacing[0]
     centres = [(np.arange(s) + 0.5) * h for s in snap.shape]
+    axes = [np.concatenate([[c[0] - h], c, [c[-1] + h]]) for c in centres]
 
-    def periodic_rgi(field):
-        pad = np.pad(field, 1, mode="wrap")
-        axes = [np.concatenate([[c[0] - h], c, [c[-1] + h]]) for c in centres]
-        return RegularGridInterpolator(axes, pad)
-
-    def baseline_lagrangian():
+    def filtered_fields():
+        out = []
         for w in args.widths:
             fields = [ndimage.uniform_filter(state.phi, w, mode="wrap")]
             fields += [
@@ -156,21 +158,36 @@ def main() -> None:
                 for k in range(3)
             ]
             fields.append(ndimage.uniform_filter(state.grad_p[..., 2], w, mode="wrap"))
-            for f in fields:
-                periodic_rgi(f)(xs)
+            out.append([np.pad(f, 1, mode="wrap") for f in fields])
+        return out
 
-    _, t_base_lag = timed(
-        f"baseline Lagrangian (uniform_filter + RGI) on {m:,}", baseline_lagrangian
+    grids, t_base_grid = timed(
+        f"straightforward: uniform_filter, 5 fields x {len(args.widths)} widths (full)",
+        filtered_fields,
     )
-    t_base_lag_full = t_base_lag * scale
-    t_base_knn_full = float("nan")
+
+    def interpolate(grids):
+        for fields in grids:
+            for f in fields:
+                RegularGridInterpolator(axes, f)(xs)
+
+    _, t_base_rgi = timed(
+        f"straightforward: RegularGridInterpolator at {m:,} random particles",
+        lambda: interpolate(grids),
+    )
+    grids = None  # free the filtered fields
+    t_base_lag_full = t_base_grid + t_base_rgi * scale
+    t_base_knn_full = t_tree = float("nan")
     if not args.skip_parcels:
-        tree = cKDTree(snap.x, boxsize=snap.lengths)
+        tree, t_tree = timed(
+            f"straightforward: cKDTree of all {n:,} particles (periodic)",
+            lambda: cKDTree(snap.x, boxsize=snap.lengths),
+        )
         _, t_knn = timed(
-            f"baseline cKDTree k = {args.parcel_size} query of {m:,} (2 workers)",
+            f"straightforward: k = {args.parcel_size} query at {m:,} random particles (2 workers)",
             lambda: tree.query(xs, k=args.parcel_size, workers=2),
         )
-        t_base_knn_full = t_knn * scale
+        t_base_knn_full = t_tree + t_knn * scale
     print(f"\n{'stage':<40} {'coarsedrag [s]':>15} {'straightforward [s]':>20} {'ratio':>7}")
     print(
         f"{'Lagrangian, all widths':<40} {t_lag:15.1f} {t_base_lag_full:20.1f} "
@@ -182,8 +199,10 @@ def main() -> None:
             f"{t_base_knn_full / t_par:7.1f}"
         )
     print(
-        f"(straightforward figures measured on {m:,} particles and scaled by {scale:.1f}; the "
-        "baseline parcel figure is the neighbour query alone)"
+        f"(straightforward Lagrangian: grid filtering {t_base_grid:.1f} s in full + interpolation "
+        f"measured at {m:,} random particles x {scale:.1f}; it bins nothing, coarsedrag's "
+        f"figure includes the binning. Parcels: tree build {t_tree:.1f} s in full + the "
+        f"neighbour query x {scale:.1f}, the query alone, no binning)"
     )
     print(f"peak memory {peak_gb():.2f} GB")
 

@@ -1,6 +1,6 @@
 """Synthetic binned tables with a known answer: a prescribed H(Delta_f, phi) whose
 Delta_f -> infinity limit is 1 - KAPPA h(phi), AR(1)-correlated in time. Used by the
-tests of :mod:`coarsedrag.fitting` and by ``bench/coverage.py``."""
+tests of :mod:`coarsedrag.fitting` and by ``bench/interval_coverage.py``."""
 
 from __future__ import annotations
 

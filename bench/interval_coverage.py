@@ -3,7 +3,7 @@ interval (snapshot bootstrap, sd inflated by sqrt(2 tau_int), Student t) side by
 the plain bootstrap of the same replicates (no inflation for the time correlation: the
 percentile interval of the bin ratios, and for kappa the replicates' sd with n - 1 dof).
 
-    .venv/bin/python bench/coverage.py [--seeds 100] [--boot 200] [--rho 0.5]
+    .venv/bin/python bench/interval_coverage.py [--seeds 100] [--boot 200] [--rho 0.5]
 
 The data: ``coarsedrag.synthetic`` (a prescribed H(Delta_f, phi) whose limit is
 1 - 3.1 h(phi), 28 phi bins x 6 widths, 20 snapshots with AR(1) noise of coefficient rho in
