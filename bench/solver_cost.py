@@ -1,13 +1,22 @@
-"""Solver cost per particle per simulated second: DPMFoam (DEM collisions) vs MPPICFoam.
+"""Solver cost, start-up separated from stepping: DPMFoam (DEM collisions) and MPPICFoam
+side by side on the same generated case (the demo box by default), serially.
 
-Both run the same generated case (the demo box by default) for the same number of fluid
-steps, serially, side by side in one run. Run: .venv/bin/python bench/solver_cost.py
+From the solver's own log: ``ExecutionTime`` (CPU-s of the process) and ``ClockTime``
+(wall-s) after every fluid step. Start-up is what the solver spent before its first step
+(reading, building the cloud); the stepping cost is the difference between the first and
+the last step's figures over the steps between them. Also prints the cost model's
+prediction for the same stepping (``cost.dem_particle_step_s`` and ``cost.cfd_cell_step_s``
+of the config), so that its defaults can be checked against this machine.
+
+    .venv/bin/python bench/solver_cost.py [--scene demo] [--steps 40] [--mppic-steps 400]
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import platform
+import re
 import tempfile
 import time
 from pathlib import Path
@@ -15,40 +24,97 @@ from pathlib import Path
 from coarsedrag import config, packing, runner
 from coarsedrag.cases import dpmfoam, plan
 
+STEP = re.compile(r"^ExecutionTime = ([0-9.eE+-]+) s\s+ClockTime = ([0-9.eE+-]+) s", re.M)
+
+
+def step_times(log: Path) -> list[tuple[float, float]]:
+    """(CPU-s, wall-s) after each fluid step, as the solver printed them."""
+    return [(float(a), float(b)) for a, b in STEP.findall(log.read_text())]
+
+
+def run(cfg: dict, case, steps: int, collisions: bool, x, tmp: Path, name: str) -> dict:
+    cfg = {**cfg, "schedule": dict(cfg["schedule"])}
+    base = plan.plan_case(case, cfg)
+    cfg["schedule"] = {
+        "warmup_tau": 0,
+        "snapshot_every_tau": steps * base.dt / case.tau_p,
+        "snapshots": 1,
+        "baseline_snapshots": 0,
+    }
+    c = {
+        **cfg,
+        "backend": "dpmfoam" if collisions else "mppic",
+        "solver": {**cfg["solver"], "tasks": 1},
+    }
+    c = config.validate(c)
+    p = plan.plan_case(case, c)
+    tmpl = dpmfoam.write_case(case, c, p, tmp / f"t-{name}", x, collisions=collisions)
+    log = tmp / f"{name}.log"
+    t0 = time.perf_counter()
+    runner.run_case(tmpl, tmp / name, log)
+    total = time.perf_counter() - t0
+    times = step_times(log)
+    (cpu0, wall0), (cpu1, wall1) = times[0], times[-1]
+    n = len(times) - 1
+    per_cpu = (cpu1 - cpu0) / n
+    substeps = p.collision_substeps if collisions else 1
+    par = c["cost"]
+    predicted = par["dem_particle_step_s"] * case.n_particles * substeps + par[
+        "cfd_cell_step_s"
+    ] * math.prod(case.shape)
+    return {
+        "solver": name,
+        "steps": len(times),
+        "substeps": substeps,
+        "total_wall": total,
+        "startup_cpu": cpu0 - per_cpu,  # what came before the first step
+        "step_cpu": per_cpu,
+        "step_wall": (wall1 - wall0) / n,
+        "per_particle_step": per_cpu / (case.n_particles * substeps),
+        "per_particle_sim_s": per_cpu / p.dt / case.n_particles,
+        "predicted_step": predicted,
+    }
+
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__)
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scene", default=None, help="scene name (default: the demo)")
-    ap.add_argument("--steps", type=int, default=20)
+    ap.add_argument("--steps", type=int, default=40, help="DPMFoam fluid steps")
+    ap.add_argument("--mppic-steps", type=int, default=400, help="MPPICFoam fluid steps")
     args = ap.parse_args()
     cfg = config.validate(config.load(args.scene))
-    cfg["schedule"] = {"warmup_tau": 0, "snapshot_every_tau": 1e-9, "snapshots": 1}
     case = config.cases(cfg)[0]
-    base = plan.plan_case(case, config.validate(config.load(args.scene)))
-    cfg["schedule"]["snapshot_every_tau"] = args.steps * base.dt / case.tau_p
-    p = plan.plan_case(case, cfg)
     x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=1)
     print(
         f"# {platform.machine()}, serial; case {case.name}: {case.n_particles} particles, "
-        f"{case.shape} cells, {p.total_steps} steps of {p.dt:.3g} s"
+        f"{case.shape} cells"
     )
-    print(f"{'solver':<10} {'wall [s]':>9} {'s per particle per simulated s':>32}")
-    results = {}
+    rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        for name, collisions in (("DPMFoam", True), ("MPPICFoam", False)):
-            c = {
-                **cfg,
-                "backend": "dpmfoam" if collisions else "mppic",
-                "solver": {**cfg["solver"], "tasks": 1},
-            }
-            tmpl = dpmfoam.write_case(case, c, p, Path(tmp) / f"t-{name}", x, collisions=collisions)
-            t0 = time.perf_counter()
-            runner.run_case(tmpl, Path(tmp) / name, Path(tmp) / f"{name}.log")
-            wall = time.perf_counter() - t0
-            per = wall / case.n_particles / p.end_time
-            results[name] = per
-            print(f"{name:<10} {wall:9.1f} {per:32.3g}")
-    print(f"DEM / MP-PIC cost ratio: {results['DPMFoam'] / results['MPPICFoam']:.1f}")
+        for name, collisions, steps in (
+            ("DPMFoam", True, args.steps),
+            ("MPPICFoam", False, args.mppic_steps),
+        ):
+            rows.append(run(cfg, case, steps, collisions, x, Path(tmp), name))
+    print(
+        "| solver | fluid steps (substeps each) | run_case wall | solver start-up CPU | "
+        "CPU-s per fluid step | wall-s per fluid step | CPU-s per particle-step | "
+        "CPU-s per particle per simulated s | cost model per fluid step |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        ratio = r["step_cpu"] / r["predicted_step"]
+        print(
+            f"| {r['solver']} | {r['steps']} ({r['substeps']}) | {r['total_wall']:.1f} s | "
+            f"{r['startup_cpu']:.2f} s | {r['step_cpu']:.4g} | {r['step_wall']:.4g} | "
+            f"{r['per_particle_step']:.3g} | {r['per_particle_sim_s']:.3g} | "
+            f"{r['predicted_step']:.4g} (measured / model {ratio:.2f}) |"
+        )
+    dem, mp = rows
+    print(
+        f"DEM / MP-PIC per particle per simulated second: "
+        f"{dem['per_particle_sim_s'] / mp['per_particle_sim_s']:.1f} (stepping only, CPU-s)"
+    )
 
 
 if __name__ == "__main__":
