@@ -108,7 +108,8 @@ def test_empty_bins_never_reach_a_figure(tmp_path):
     plotting.correction_vs_phi(corr, "eulerian", out)
     assert out.stat().st_size > 5000
     data = pd.read_csv(out.with_suffix(".csv"))
-    assert len(data) and not np.isinf(pd.to_numeric(data["ratio"], errors="coerce")).any()
+    drawn = pd.to_numeric(data["ratio"], errors="coerce")
+    assert len(data) and np.isfinite(drawn).all()  # neither NaN nor inf reaches the figure
 
 
 CORNERS = [
@@ -161,4 +162,4 @@ def test_corners_run_clean_through_the_analysis(tmp_path, d_p, phi):
             for col in ("ratio", "intercept"):
                 if col in data:
                     values = pd.to_numeric(data[col], errors="coerce")
-                    assert not np.isinf(values).any(), (fig, col)
+                    assert np.isfinite(values).all(), (fig, col)  # no NaN, no inf drawn

@@ -210,8 +210,12 @@ class Interval:
         )
 
     def sd(self, replicates: np.ndarray) -> np.ndarray:
-        """The inflated standard deviation of the replicates along the last axis."""
-        with np.errstate(all="ignore"):
+        """The inflated standard deviation of the replicates along the last axis (NaN where
+        fewer than two replicates are finite: no spread, no interval)."""
+        import warnings
+
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # "Degrees of freedom <= 0"
             return self.inflation * np.nanstd(replicates, axis=-1, ddof=1)
 
     def bounds(self, estimate: np.ndarray, replicates: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
