@@ -77,6 +77,8 @@ ANALYSIS = [
     for name in ("corrections", "extrapolation", "kappa", "baseline")
 ]
 
+CLOSURE = [f"{RES}/closure/{name}" for name in ("correction.csv", "closure.json")]
+
 
 def get_figures():
     kinds = ["eulerian", "lagrangian", "parcel", "width", "limit"]
@@ -105,7 +107,7 @@ def get_check_figures():
 
 
 def get_final_outputs():
-    return [f"{RES}/report.html", *get_case_tables()]
+    return [f"{RES}/report.html", *CLOSURE, *get_case_tables()]
 
 
 def get_rundir(wildcards):

@@ -49,3 +49,17 @@ rule analyse:
         "../envs/analysis.yaml"
     script:
         "../scripts/analyse.py"
+
+
+rule closure:
+    input:
+        ANALYSIS,
+        summary=f"{RES}/summary.json",
+    output:
+        CLOSURE,
+    log:
+        f"{LOGS}/closure.log",
+    conda:
+        "../envs/analysis.yaml"
+    script:
+        "../scripts/closure.py"

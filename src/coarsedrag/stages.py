@@ -365,6 +365,8 @@ def analyse(
             divided["ratio_lo"], divided["ratio_hi"] = interval.bounds(
                 divided["ratio"].to_numpy(float), div_reps
             )
+            corr["ratio_over_baseline_lo"] = divided["ratio_lo"]
+            corr["ratio_over_baseline_hi"] = divided["ratio_hi"]
             variants.append((True, divided, div_reps))
             base.insert(0, "group", group)
             base_all.append(base)
