@@ -18,10 +18,12 @@ from . import config, physics
 
 #: the paper's fine grid is 3 d_p; beyond ~4 d_p the clusters are no longer resolved
 MAX_RESOLVED_CELL_DP = 4.0
-#: clusters are elongated along gravity with a length of order v_t^2/g (v_t: the Wen & Yu
-#: terminal velocity of one particle); a heuristic, which the paper's boxes meet for all sizes
-MIN_VERTICAL_FROUDE_LENGTHS = 1.0
-MIN_LATERAL_FROUDE_LENGTHS = 0.25
+#: clusters are meso-scale structures of order L = v_t^2/g (v_t: the Wen & Yu terminal
+#: velocity of one particle), elongated along gravity: a closure box should be at least 1 L
+#: across and 4 L along gravity (2-3 L across for 3-D clusters). The paper's 240 x 240 x 960
+#: d_p boxes meet it at 75 um (3.7 L across) but not at 150 and 300 um (0.84 and 0.30 L)
+MIN_VERTICAL_FROUDE_LENGTHS = 4.0
+MIN_LATERAL_FROUDE_LENGTHS = 1.0
 MIN_WARMUP_TAU = 5.0
 MIN_SNAPSHOTS = 10
 
@@ -99,7 +101,7 @@ def warnings(cfg: Mapping[str, Any]) -> list[str]:
         ]
         if short:
             out.append(
-                f"{case.name}: box edge(s) {', '.join(short)} d_p (v_t^2/g = "
+                f"BOX-LIMITED: {case.name}: box edge(s) {', '.join(short)} d_p (v_t^2/g = "
                 f"{lv / case.d_p:.0f} d_p with the Wen & Yu v_t = {v_t:.3g} m/s; wanted: "
                 f"{MIN_VERTICAL_FROUDE_LENGTHS:g} along gravity, {MIN_LATERAL_FROUDE_LENGTHS:g} "
                 "across): the box limits the clusters, so a closure from it is box-limited"
