@@ -142,12 +142,18 @@ def correction_vs_phi(
     gravity: float = 9.81,
     title: str | None = None,
 ) -> pd.DataFrame:
-    """Correction against phi_f, one curve per filter width (Figs. 3 and 4), with Igci &
-    Sundaresan (2011a) at the same widths when v_t and d_p are given."""
+    """Correction against phi_f, one curve per filter width (Figs. 3 and 4). When v_t and d_p
+    are given, the published corrections at the same widths, each with u_t = v_t: Igci &
+    Sundaresan (2011a) dotted, Radl & Sundaresan (2014) dashed, Schneiderbauer & Pirker
+    (2014) at unit slip dash-dotted, the last only at widths with Delta* = Delta g/v_t^2 >=
+    correlations.SP_MIN_DELTA_STAR (the legend says so where no width reaches it)."""
     sel = table[(table["method"] == method) & (table["direction"] == direction)]
     sel = sel[sel["n_used"] > 0].sort_values(["filter_cells", "phi_lo"])
+    curves = v_t is not None and d_p is not None
+    sp_drawn = False
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots()
+        # taller with the correlations: their legend sits below the axes
+        fig, ax = plt.subplots(figsize=(5.0, 4.6) if curves else None)
         widths = sorted(sel["filter_dp"].unique())
         colors = plt.cm.viridis(np.linspace(0.0, 0.85, max(1, len(widths))))
         for color, width in zip(colors, widths, strict=False):
@@ -158,26 +164,70 @@ def correction_vs_phi(
                 color,
                 rf"$\Delta_f/d_p$ = {width:g}",
             )
-            if v_t is not None and d_p is not None:
-                phi = np.linspace(0.0, 0.6, 200)
+            if curves:
+                phi = np.linspace(0.0, 0.6, 301)
+                delta = width * d_p
                 ax.plot(
                     phi,
-                    correlations.igci_correction(phi, width * d_p, v_t, gravity),
+                    correlations.igci_correction(phi, delta, v_t, gravity),
                     ":",
                     color=color,
                     lw=1,
                 )
+                # NaN outside each fit's range: matplotlib leaves those stretches blank
+                rs = correlations.radl_sundaresan_correction(phi, delta, v_t, gravity, d_p)
+                ax.plot(phi, rs, "--", color=color, lw=0.9)
+                sp = correlations.schneiderbauer_pirker_correction(phi, delta, v_t, gravity)
+                if np.isfinite(sp).any():
+                    ax.plot(phi, sp, "-.", color=color, lw=0.9)
+                    sp_drawn = True
         ax.set_xlim(0.0, 0.6)
         _ylim(ax, sel["ratio"])
         ax.set_xlabel(PHI_LABEL)
         ax.set_ylabel(_ylabel(table))
         ax.set_title(title or METHOD_TITLES.get(method, method), fontsize=9)
         handles, labels = ax.get_legend_handles_labels()
-        if v_t is not None:
-            handles.append(plt.Line2D([], [], ls=":", color="k"))
-            labels.append("Igci & Sundaresan (2011)")
         _grey_handle(handles, labels)
-        ax.legend(handles, labels, loc="best")
+        data_legend = ax.legend(handles, labels, loc="best", ncol=2 if len(widths) > 4 else 1)
+        if curves:
+            # the correlations' line styles in a second legend below the axes, off the data
+            styles = [
+                (":", 1.0, "Igci & Sundaresan (2011)"),
+                ("--", 0.9, "Radl & Sundaresan 2014 (CFDEM-PFM code)"),
+            ]
+            if sp_drawn:
+                styles.append(
+                    (
+                        "-.",
+                        0.9,
+                        "Schneiderbauer & Pirker 2014, slip 1 (filteredTFM code; "
+                        rf"$\Delta^*$ ≥ {correlations.SP_MIN_DELTA_STAR:g} only)",
+                    )
+                )
+            elif widths:
+                top = float(
+                    correlations.schneiderbauer_pirker_delta_star(max(widths) * d_p, v_t, gravity)
+                )
+                styles.append(
+                    (
+                        "",
+                        0.9,
+                        "Schneiderbauer & Pirker 2014: not drawn,\n"
+                        rf"$\Delta^* = \Delta_f g / v_t^2$ ≤ {top:.2g} here "
+                        rf"(valid from {correlations.SP_MIN_DELTA_STAR:g})",
+                    )
+                )
+            ax.add_artist(data_legend)
+            ax.legend(
+                [plt.Line2D([], [], ls=ls, lw=lw, color="k") for ls, lw, _ in styles],
+                [label for _, _, label in styles],
+                loc="upper center",
+                bbox_to_anchor=(0.5, -0.16),
+                frameon=False,
+                fontsize=7.5,
+                handlelength=3.0,
+                borderaxespad=0.0,
+            )
         cols = [
             c
             for c in (
