@@ -1,0 +1,27 @@
+# The paper's smallest Froude number, Fr_p = 88.4: 75 um particles at <phi> = 0.1 in the
+# smallest box the closure criteria allow (1 x 1 x 4 v_t^2/g with the Wen & Yu v_t = 0.218 m/s:
+# 66 x 66 x 264 d_p, 22 x 22 x 88 cells of 3 d_p, 219,631 particles), the `clusters` scene's
+# particle-phase models and Courant number, 15 tau_p of warm-up and 10 snapshots, so that a
+# kappa can be set beside the paper's 3.1 at the same Fr_p. Not run yet: `coarsedrag cost
+# clusters-fr88` gives its wall time on 2 ranks (the fluid step is 1.4x shorter and tau_p 2.25x
+# longer than at 50 um, so it costs ~3.1x the `clusters` scene per tau_p: 3.4 h with the cost
+# model's 1.5 safety factor, about 2.3 h without it).
+scene: clusters-fr88
+purpose: closure
+cases:
+  - {d_p: 75.0e-6, phi: 0.1}
+domain:
+  size_dp: [66, 66, 264]
+  cell_dp: 3
+schedule:
+  warmup_tau: 15
+  snapshot_every_tau: 1
+  snapshots: 10
+backend: mppic
+solver:
+  tasks: 2
+  cfl: 0.15
+  mppic: {p_solid: 0.1}
+analysis:
+  filter_cells: [1, 3, 5, 7]
+  parcel_sizes: [1, 8, 27]
