@@ -1,0 +1,25 @@
+# CFD-DEM where MP-PIC clusters: the `clusters-small` box (50 um at <phi> = 0.1, 24 x 24 x 96 d_p
+# = 1.06 x 1.06 x 4.2 v_t^2/g, 8 x 8 x 32 cells of 3 d_p, 10,560 particles) with DPMFoam's Hertz
+# contacts instead of MP-PIC's particle stress, 10 tau_p of warm-up and 10 snapshots, so that
+# the DEM-against-MP-PIC trade is measured where clusters exist (`snakemake tradeoff` on it: the
+# backend knob runs its MP-PIC twin). Not run yet: `coarsedrag cost clusters-dem` gives about 3.6
+# wall-hours on 2 ranks with the default c_dem (8e-6, calibrated on the paper's coupled code;
+# DPMFoam measured here 3.5-4.5e-6 per particle per collision step, i.e. roughly 1.6-2 h).
+scene: clusters-dem
+purpose: demo
+cases:
+  - {d_p: 50.0e-6, phi: 0.1}
+domain:
+  size_dp: [24, 24, 96]
+  cell_dp: 3
+schedule:
+  warmup_tau: 10
+  snapshot_every_tau: 1
+  snapshots: 10
+backend: dpmfoam
+solver:
+  tasks: 2
+  cfl: 0.15
+analysis:
+  filter_cells: [1, 3, 5, 7]
+  parcel_sizes: [1, 8, 27]
