@@ -91,6 +91,9 @@ def main() -> int:
             shutil.copy(path, out / f"{scene}_{path.name}")
         for name in ("corrections", "extrapolation", "kappa", "baseline"):
             shutil.copy(res / "analysis" / f"{name}.csv", out / f"{scene}_{name}.csv")
+        for name in ("correction.csv", "closure.json"):
+            if (res / "closure" / name).is_file():
+                shutil.copy(res / "closure" / name, out / f"{scene}_closure_{name}")
         for png in (res / "figures").glob("*.png"):
             shutil.copy(png, out / f"{scene}_{png.name}")
         print(f"copied to {out}")
