@@ -52,21 +52,38 @@ def bin_edges(width: float, top: float) -> np.ndarray:
     return np.linspace(0.0, n * width, n + 1)
 
 
+#: the keys of a two-marker table: the second marker's bin besides phi's
+KEYS2 = [*KEYS, "m2_lo", "m2_hi"]
+
+
 def bin_samples(
     samples: Samples,
     edges: np.ndarray,
     cell_dp: float,
     min_slip: float = 1e-6,
+    *,
+    marker: dict[str, np.ndarray] | None = None,
+    marker_edges: np.ndarray | None = None,
 ) -> pd.DataFrame:
-    """The additive table of one method and width (all directions in ``samples``)."""
+    """The additive table of one method and width (all directions in ``samples``).
+
+    With ``marker`` (per direction, one value per sample) and ``marker_edges``, a two-marker
+    table: every phi bin split by the marker's bins (keys ``m2_lo``, ``m2_hi``; values at or
+    above the last edge go to the last bin, below the first to the first). Summed over the
+    marker bins it is the one-marker table (tested)."""
     nb = len(edges) - 1
     phi = samples.phi_f
     empty = phi < PHI_EMPTY
-    b = np.clip(np.searchsorted(edges, phi, side="right") - 1, 0, nb - 1)
+    b_phi = np.clip(np.searchsorted(edges, phi, side="right") - 1, 0, nb - 1)
+    nm = 1 if marker is None else len(marker_edges) - 1  # type: ignore[arg-type]
     rows = []
     for form, beta_model in samples.beta_model.items():
         for d, force in samples.force.items():
             slip = samples.slip[d]
+            b = b_phi
+            if marker is not None:
+                bm = np.searchsorted(marker_edges, marker[d], side="right") - 1  # type: ignore[arg-type]
+                b = b_phi * nm + np.clip(bm, 0, nm - 1)
             model_force = beta_model * slip
             small = (np.abs(slip) < min_slip) & ~empty
             used = ~empty & ~small
@@ -79,7 +96,7 @@ def bin_samples(
             mf = np.where(live, model_force, 0.0)
 
             def s(values: np.ndarray, bins: np.ndarray = b) -> np.ndarray:
-                return np.bincount(bins, weights=values, minlength=nb)
+                return np.bincount(bins, weights=values, minlength=nb * nm)
 
             table = {
                 "count": s(live.astype(float)),
@@ -99,18 +116,21 @@ def bin_samples(
                 "sum_force_model": s(f * mf),
                 "sum_ratio": s(ratio),
             }
-            rows.append(
-                _with_keys(
-                    pd.DataFrame(table),
-                    method=samples.method,
-                    form=form,
-                    direction=d,
-                    filter_cells=samples.filter_cells,
-                    cell_dp=cell_dp,
-                    n_p=samples.n_p,
-                    edges=edges,
-                )
+            frame = _with_keys(
+                pd.DataFrame(table),
+                method=samples.method,
+                form=form,
+                direction=d,
+                filter_cells=samples.filter_cells,
+                cell_dp=cell_dp,
+                n_p=samples.n_p,
+                edges=edges,
+                repeat=nm,
             )
+            if marker is not None:
+                frame.insert(len(KEYS), "m2_lo", np.tile(marker_edges[:-1], nb))  # type: ignore[index]
+                frame.insert(len(KEYS) + 1, "m2_hi", np.tile(marker_edges[1:], nb))  # type: ignore[index]
+            rows.append(frame)
     out = pd.concat(rows, ignore_index=True)
     for c in ("count", "n_used", "n_small_slip", "n_empty"):
         out[c] = out[c].round().astype(np.int64)
@@ -161,6 +181,7 @@ def _with_keys(
     cell_dp: float,
     n_p: int,
     edges: np.ndarray,
+    repeat: int = 1,
 ) -> pd.DataFrame:
     keys = pd.DataFrame(
         {
@@ -170,8 +191,8 @@ def _with_keys(
             "filter_cells": filter_cells,
             "filter_dp": filter_cells * cell_dp,
             "n_p": n_p,
-            "phi_lo": edges[:-1],
-            "phi_hi": edges[1:],
+            "phi_lo": np.repeat(edges[:-1], repeat),
+            "phi_hi": np.repeat(edges[1:], repeat),
         }
     )
     return pd.concat([keys, frame.reset_index(drop=True)], axis=1)

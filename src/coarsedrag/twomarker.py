@@ -1,0 +1,97 @@
+"""A second marker beside phi_f: the dimensionless filtered slip |w~_z| / v_t.
+
+The paper bins the correction by phi_f alone; the authors' later post-processing
+(``aliozel/coarseningFoam``, ``JointH_VelSlip_*``) bins it jointly by phi_f and the filtered
+slip. Here the joint table is the additive table of :mod:`coarsedrag.binning` with a second
+key (``m2_lo``, ``m2_hi``): snapshots, cases and jobs still combine by summation, and summed
+over the slip bins it is the one-marker table exactly.
+
+How much of the one-marker correction's scatter the slip explains is measured with the
+force-ratio estimator's own residual, from the sums alone: in a bin with correction H,
+R = sum (F - H M)^2 = sum F^2 - 2 H sum F M + H^2 sum M^2 (F the resolved force, M the
+model force beta_WY w~ of each sample); ``explained = 1 - R_2D / R_1D`` summed over the
+phi bins (0: the slip tells nothing beyond phi_f; 1: it accounts for all the scatter).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .binning import KEYS, KEYS2, SUMS, bin_samples
+from .coarsening import Samples
+
+#: the default slip bins, in units of v_t (Stokes, tau_p g)
+SLIP_EDGES = np.array([0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, np.inf])
+
+
+def slip_marker(samples: Samples, v_t: float) -> dict[str, np.ndarray]:
+    """|w~_d| / v_t per direction."""
+    return {d: np.abs(w) / v_t for d, w in samples.slip.items()}
+
+
+def joint_table(
+    samples: Samples,
+    phi_edges: np.ndarray,
+    v_t: float,
+    cell_dp: float,
+    *,
+    slip_edges: np.ndarray = SLIP_EDGES,
+    min_slip: float = 1e-6,
+) -> pd.DataFrame:
+    """The additive (phi_f, |w~|/v_t) table of one method and width."""
+    return bin_samples(
+        samples,
+        phi_edges,
+        cell_dp,
+        min_slip,
+        marker=slip_marker(samples, v_t),
+        marker_edges=np.asarray(slip_edges, dtype=float),
+    )
+
+
+def combine(tables: list[pd.DataFrame]) -> pd.DataFrame:
+    """Add two-marker tables (snapshots, cases) row by row."""
+    rows = pd.concat(tables, ignore_index=True)
+    return rows.groupby(KEYS2, as_index=False, sort=True)[SUMS].sum()
+
+
+def collapse(table: pd.DataFrame) -> pd.DataFrame:
+    """Sum over the second marker: the one-marker table."""
+    return table.groupby(KEYS, as_index=False, sort=True)[SUMS].sum()
+
+
+def _residual(t: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
+    """Per row: the force ratio H and the residual sum (F - H M)^2."""
+    m2 = t["sum_model_force2"].to_numpy(float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        h = np.where(m2 > 0, t["sum_force"] / t["sum_model_force"], np.nan)
+    r = t["sum_force2"] - 2 * h * t["sum_force_model"] + h**2 * m2
+    return h, np.where(np.isfinite(r), r, 0.0)
+
+
+def corrections(table: pd.DataFrame) -> pd.DataFrame:
+    """H = sum F / sum M per (phi_f, slip) bin, with the bin's count and mean phi_f."""
+    out = table.copy()
+    out["ratio"], _ = _residual(table)
+    out.loc[out["n_used"] == 0, "ratio"] = np.nan
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out["phi_mean"] = np.where(out["count"] > 0, out["sum_phi"] / out["count"], np.nan)
+    return out
+
+
+def explained(table: pd.DataFrame) -> pd.DataFrame:
+    """Per (method, form, direction, width, n_p): the share of the one-marker residual
+    scatter the slip marker explains, 1 - R_2D / R_1D."""
+    one = collapse(table)
+    _, r1 = _residual(one)
+    _, r2 = _residual(table)
+    group = ["method", "form", "direction", "filter_cells", "filter_dp", "n_p"]
+    a = one.assign(_r=r1).groupby(group)["_r"].sum()
+    b = table.assign(_r=r2).groupby(group)["_r"].sum()
+    out = pd.DataFrame({"residual_1d": a, "residual_2d": b}).reset_index()
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out["explained"] = np.where(
+            out["residual_1d"] > 0, 1 - out["residual_2d"] / out["residual_1d"], np.nan
+        )
+    return out

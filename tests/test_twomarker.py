@@ -1,0 +1,96 @@
+"""The two-marker (phi_f, |w~|/v_t) table: additive, collapses to the one-marker table
+exactly, recovers a prescribed H(phi_f, slip), and measures the scatter the slip explains."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from coarsedrag import binning, coarsening, twomarker
+
+V_T = 0.1
+PHI_EDGES = binning.bin_edges(0.05, 0.35)
+SLIP_EDGES = np.array([0.0, 1.0, 2.0, 3.0, np.inf])
+
+
+def prescribed(phi, slip_star):
+    """H constant on every (phi, slip) bin: depends on both, so phi alone cannot explain it."""
+    i = np.clip(np.searchsorted(PHI_EDGES, phi, side="right") - 1, 0, len(PHI_EDGES) - 2)
+    j = np.clip(np.searchsorted(SLIP_EDGES, slip_star, side="right") - 1, 0, 3)
+    return 0.9 - 0.08 * i - 0.12 * j
+
+
+def samples(n=40_000, seed=0, noise=0.0, slip_matters=True):
+    rng = np.random.default_rng(seed)
+    phi = rng.uniform(0.01, 0.34, n)
+    w = V_T * rng.uniform(0.05, 3.9, n)
+    betas = coarsening.model_betas(phi, np.abs(w), 75e-6, 1.3, 1.8e-5, volume=True)
+    h = prescribed(phi, np.abs(w) / V_T if slip_matters else np.full(n, 0.5))
+    f = h * betas["B"] * w * (1 + noise * rng.standard_normal(n))
+    return coarsening.Samples("eulerian", 3, 1, phi, {"z": f}, {"z": w}, betas)
+
+
+def test_summed_over_slip_it_is_the_one_marker_table():
+    s = samples(noise=0.1)
+    two = twomarker.joint_table(s, PHI_EDGES, V_T, 3.0, slip_edges=SLIP_EDGES)
+    one = binning.bin_samples(s, PHI_EDGES, 3.0)
+    assert len(two) == len(one) * (len(SLIP_EDGES) - 1)
+    back = twomarker.collapse(two)
+    one = one.sort_values(binning.KEYS).reset_index(drop=True)
+    pd.testing.assert_frame_equal(back[binning.KEYS], one[binning.KEYS])
+    for col in binning.SUMS:
+        np.testing.assert_allclose(back[col], one[col], rtol=1e-12, atol=1e-300)
+
+
+def test_the_table_is_additive_over_snapshots():
+    a, b = samples(seed=1), samples(seed=2)
+    both = coarsening.Samples(
+        "eulerian", 3, 1, np.concatenate([a.phi_f, b.phi_f]),
+        {"z": np.concatenate([a.force["z"], b.force["z"]])},
+        {"z": np.concatenate([a.slip["z"], b.slip["z"]])},
+        {k: np.concatenate([a.beta_model[k], b.beta_model[k]]) for k in a.beta_model},
+    )  # fmt: skip
+    tables = [twomarker.joint_table(x, PHI_EDGES, V_T, 3.0, slip_edges=SLIP_EDGES) for x in (a, b)]
+    summed = twomarker.combine(tables)
+    whole = twomarker.combine(
+        [twomarker.joint_table(both, PHI_EDGES, V_T, 3.0, slip_edges=SLIP_EDGES)]
+    )
+    for col in binning.SUMS:
+        np.testing.assert_allclose(summed[col], whole[col], rtol=1e-12, atol=1e-300)
+
+
+def test_a_prescribed_h_of_phi_and_slip_is_recovered():
+    exact = twomarker.corrections(
+        twomarker.joint_table(samples(), PHI_EDGES, V_T, 3.0, slip_edges=SLIP_EDGES)
+    )
+    exact = exact[(exact["form"] == "B") & (exact["n_used"] > 0)]
+    mid_phi = 0.5 * (exact["phi_lo"] + exact["phi_hi"])
+    mid_slip = 0.5 * (exact["m2_lo"] + np.minimum(exact["m2_hi"], 4.0))
+    np.testing.assert_allclose(exact["ratio"], prescribed(mid_phi, mid_slip), rtol=1e-12)
+    # with 10 % noise per sample: within a few standard errors of the bin mean
+    noisy = twomarker.corrections(
+        twomarker.joint_table(samples(noise=0.1), PHI_EDGES, V_T, 3.0, slip_edges=SLIP_EDGES)
+    )
+    noisy = noisy[(noisy["form"] == "B") & (noisy["n_used"] > 100)]
+    truth = prescribed(0.5 * (noisy["phi_lo"] + noisy["phi_hi"]),
+                       0.5 * (noisy["m2_lo"] + np.minimum(noisy["m2_hi"], 4.0)))  # fmt: skip
+    se = 0.1 * truth / np.sqrt(noisy["n_used"]) * 3  # generous: model-force weights vary
+    assert (np.abs(noisy["ratio"] - truth) < 4 * se).all()
+
+
+def test_the_share_of_scatter_the_slip_explains():
+    depends = twomarker.explained(
+        twomarker.joint_table(samples(noise=0.02), PHI_EDGES, V_T, 3.0, slip_edges=SLIP_EDGES)
+    )
+    does_not = twomarker.explained(
+        twomarker.joint_table(
+            samples(noise=0.02, slip_matters=False), PHI_EDGES, V_T, 3.0, slip_edges=SLIP_EDGES
+        )
+    )
+    b1 = depends[depends["form"] == "B"]["explained"].iloc[0]
+    b0 = does_not[does_not["form"] == "B"]["explained"].iloc[0]
+    assert b1 > 0.8  # H depends on the slip: most of the scatter within phi bins is the slip
+    assert abs(b0) < 0.02  # H depends on phi only: the slip explains (almost) nothing
+    with pytest.raises(KeyError):
+        twomarker.collapse(pd.DataFrame({"x": [1]}))
