@@ -93,8 +93,9 @@ class Stack:
         return int(self.case_of_snapshot.size)
 
 
-def stack(tables: Mapping[str, Sequence[pd.DataFrame]]) -> Stack:
-    """Align the per-snapshot tables of several cases on their keys (rows) x snapshots (columns)."""
+def stack(tables: Mapping[str, Sequence[pd.DataFrame]], keys: Sequence[str] = KEYS) -> Stack:
+    """Align the per-snapshot tables of several cases on their keys (rows) x snapshots
+    (columns); ``keys``: ``binning.KEYS2`` for two-marker tables."""
     frames, case_ids = [], []
     for ci, (_, snaps) in enumerate(sorted(tables.items())):
         for t in snaps:
@@ -104,7 +105,7 @@ def stack(tables: Mapping[str, Sequence[pd.DataFrame]]) -> Stack:
             for name in RATIO_SUMS:
                 if name not in t:
                     t[name] = 0.0
-            frames.append(t.set_index(KEYS)[list(RATIO_SUMS)])
+            frames.append(t.set_index(list(keys))[list(RATIO_SUMS)])
             case_ids.append(ci)
     if not frames:
         raise ValueError("no tables to stack")
