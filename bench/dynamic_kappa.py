@@ -46,9 +46,7 @@ def main() -> int:
                 t = w + args.test_extra
                 if t > min(snap.shape):
                     continue
-                f_d, f_t, _ = dynamic.igci_levels(
-                    w * h, t * h, case.v_t, case.material.gravity
-                )
+                f_d, f_t, _ = dynamic.igci_levels(w * h, t * h, case.v_t, case.material.gravity)
                 phi_bar, ug, us = dynamic.level_fields(state.phi, state.u_g, state.u_s, w)
                 dyn = dynamic.germano(phi_bar, ug, us, t, f_d, f_t)
                 k_true = dynamic.true_k(state.phi, state.u_g, state.u_s, w, f_d)
@@ -67,6 +65,9 @@ def main() -> int:
                     }
                 )
     table = pd.DataFrame(rows)
+    if table.empty:
+        print("no filter width whose test filter fits inside the box: nothing to estimate")
+        return 1
     if args.csv:
         table.to_csv(args.csv, index=False)
     kap = pd.DataFrame(summary["kappa"])

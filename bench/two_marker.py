@@ -97,7 +97,8 @@ def main() -> int:
         ax.set_ylabel("H at fixed slip (95 %)")
         ax.set_ylim(0, 1.3)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+        if len(g):
+            ax.legend(fontsize=7)
     fig.suptitle(f"{scene}: two-marker correction (Eulerian, reliable bins only)")
     fig.tight_layout()
     fig.savefig(args.out / f"{scene}_two_marker.png", dpi=110)
