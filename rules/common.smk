@@ -78,6 +78,10 @@ ANALYSIS = [
 ]
 
 CLOSURE = [f"{RES}/closure/{name}" for name in ("correction.csv", "closure.json")]
+BEYOND = [
+    f"{RES}/beyond/{name}"
+    for name in ("beyond.json", "two_marker.csv", "two_marker.png", "dynamic_kappa.csv")
+]
 
 
 def get_figures():
@@ -107,7 +111,7 @@ def get_check_figures():
 
 
 def get_final_outputs():
-    return [f"{RES}/report.html", *CLOSURE, *get_case_tables()]
+    return [f"{RES}/report.html", *CLOSURE, *BEYOND, *get_case_tables()]
 
 
 def get_rundir(wildcards):

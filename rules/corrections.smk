@@ -63,3 +63,19 @@ rule closure:
         "../envs/analysis.yaml"
     script:
         "../scripts/closure.py"
+
+
+rule beyond:
+    input:
+        snapshots=get_snapshots(),
+        summary=f"{RES}/summary.json",
+    output:
+        BEYOND,
+    log:
+        f"{LOGS}/beyond.log",
+    benchmark:
+        f"{RES}/benchmarks/beyond.tsv"
+    conda:
+        "../envs/analysis.yaml"
+    script:
+        "../scripts/beyond.py"

@@ -68,6 +68,7 @@ rule write_report:
         summary=f"{RES}/summary.json",
         checks=get_checks(),
         runs=get_runs(),
+        beyond=BEYOND[0],
     output:
         f"{RES}/report.html",
     log:

@@ -12,4 +12,5 @@ report.write_html(
     summary=Path(snakemake.input.summary),
     runs=[Path(p) for p in snakemake.input.runs],
     checks=[Path(p) for p in snakemake.input.checks],
+    beyond=Path(snakemake.input.beyond),
 )

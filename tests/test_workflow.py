@@ -62,7 +62,7 @@ def test_paper_dry_run_lists_the_whole_study_fast(tmp_path):
     # 20 snapshots and 3 baseline snapshots per case (dpmfoam writes the baseline leg)
     assert counts["convert_snapshot"] == 9 * 23 and counts["filter_snapshot"] == 9 * 23
     assert counts["analyse"] == 1 and counts["draw_picture"] == 9 and counts["check_case"] == 9
-    assert counts["closure"] == 1
+    assert counts["closure"] == 1 and counts["beyond"] == 1
     assert counts["aggregate_case"] == 9
     # the solver jobs carry the cost model's runtime and memory, 256 srun tasks, 1 cpu each
     jobs = out.split("rule run_solver:")[1:]
@@ -77,7 +77,7 @@ def test_paper_dry_run_lists_the_whole_study_fast(tmp_path):
         assert "mpi=srun" in res.group(1) and "tasks=256" in res.group(1)
         assert "cpus_per_task=1" in res.group(1)
     assert "Group job post" in out  # per-snapshot jobs grouped
-    assert counts["total"] == sum(v for k, v in counts.items() if k != "total") == 514  # README
+    assert counts["total"] == sum(v for k, v in counts.items() if k != "total") == 515  # README
     # DPMFoam (the default backend here): 256 ranks as x/y columns, z never split
     assert cfg["backend"] == "dpmfoam"
     for c in config.cases(cfg):
@@ -173,6 +173,11 @@ def test_smoke_scene_end_to_end(tmp_path):
     assert (res / "figures" / f"{case.name}_checks.png").exists()
     page = (res / "report.html").read_text()
     assert "<img" in page and "steady state" in page
+    assert "Beyond the paper" in page
+    info = json.loads((res / "beyond" / "beyond.json").read_text())
+    assert info["two_marker"]["explained"] and "dynamic_kappa" in info
+    two = pd.read_csv(res / "beyond" / "two_marker.csv")
+    assert {"m2_lo", "m2_hi", "ratio", "ratio_lo", "ratio_hi"} <= set(two.columns)
     # the closure file: the one-cell Lagrangian rows are the identity, read back through it
     from coarsedrag import closure
 

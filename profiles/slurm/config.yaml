@@ -23,6 +23,10 @@ set-resources:
   run_solver:
     mpi: srun
     cpus_per_task: 1
+  # one job reads every snapshot again (two-marker table, dynamic kappa): serial, long
+  beyond:
+    mem_mb_per_cpu: 32000
+    runtime: 1440
   convert_snapshot:
     mem_mb_per_cpu: 16000
     runtime: 60

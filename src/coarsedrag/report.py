@@ -55,6 +55,7 @@ def write_html(
     summary: Path,
     runs: Sequence[Path],
     checks: Sequence[Path] = (),
+    beyond: Path | None = None,
 ) -> Path:
     """Every figure with its caption, the kappa table, the corrections, runs and provenance."""
     tables = {Path(p).stem: pd.read_csv(p) for p in analysis if Path(p).stat().st_size > 1}
@@ -133,6 +134,8 @@ def write_html(
             f"<figcaption><b>{html.escape(Path(fig).stem)}</b>: "
             f"{html.escape(_caption(fig))}</figcaption></figure>"
         )
+    if beyond is not None and Path(beyond).exists():
+        parts += _beyond_section(Path(beyond))
     corr = tables.get("corrections")
     if corr is not None:
         parts.append("<h2>Corrections (populated bins)</h2>")
@@ -189,4 +192,38 @@ def write_html(
 
     with output(out) as tmp:
         tmp.write_text("\n".join(parts))
+    return out
+
+
+def _beyond_section(path: Path) -> list[str]:
+    """The two-marker correction and the dynamic kappa (``beyond.json`` and its figure)."""
+    info = json.loads(path.read_text())
+    out = ["<h2>Beyond the paper: a second marker and the dynamic kappa</h2>"]
+    two = info.get("two_marker", {})
+    out.append(f"<p>Second marker: {html.escape(str(two.get('marker', '')))}. Explained: "
+               f"{html.escape(str(two.get('explained_means', '')))}.</p><ul>")  # fmt: skip
+    for r in two.get("explained", []):
+        share = r.get("explained")
+        text = "n/a" if share is None else f"{share:.1%}"
+        out.append(f"<li>{html.escape(str(r.get('case')))}, Delta_f = {r['filter_dp']:g} d_p: "
+                   f"{text}</li>")  # fmt: skip
+    out.append("</ul>")
+    png = path.parent / "two_marker.png"
+    if png.exists():
+        data = base64.b64encode(png.read_bytes()).decode()
+        caption = "H(phi_f, slip): heat map and curves at fixed slip, reliable bins"
+        out.append(f"<figure><img src='data:image/png;base64,{data}'>"
+                   f"<figcaption>{caption}</figcaption></figure>")  # fmt: skip
+    dyn = info.get("dynamic_kappa", {})
+    out.append(f"<p>{html.escape(str(dyn.get('what', '')))}</p>")
+    rows = dyn.get("per_width", [])
+    if rows:
+        out.append(pd.DataFrame(rows).to_html(index=False, float_format=lambda v: f"{v:.3g}"))
+    fitted = dyn.get("fitted_kappa", [])
+    if fitted:
+        cols = ["group", "Fr_p", "baseline_divided", "kappa", "kappa_lo", "kappa_hi"]
+        frame = pd.DataFrame(fitted)
+        out.append("<p>kappa fitted to the full corrections (Delta_f -> infinity):</p>")
+        out.append(frame[[c for c in cols if c in frame]].to_html(index=False,
+                   float_format=lambda v: f"{v:.3g}"))  # fmt: skip
     return out
