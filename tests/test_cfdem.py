@@ -281,7 +281,9 @@ def test_reader_refuses_lost_particles_and_truncated_dumps(generated, tmp_path):
 
 
 def test_cost_model_and_chunks():
-    cfg = config.validate(config.load("paper"))
+    cfg = config.load("paper")
+    cfg["backend"] = "cfdem"  # the coupled code's figure, calibrated on the paper's run
+    cfg = config.validate(cfg)
     c = config.cases(cfg)[2]  # 75 um, phi 0.3: the 31.5 million particle case
     p = plan.plan_case(c, cfg)
     est = cost.estimate(c, cfg, p)

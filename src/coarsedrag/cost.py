@@ -3,10 +3,12 @@
     core_seconds = c_dem * N * DEM_steps + c_cfd * cells * CFD_steps
     memory       = m_particle * N + m_cell * cells  (+ a fixed base per rank)
 
-``c_dem`` is core-seconds per particle per DEM step, ``c_cfd`` core-seconds per cell per
-fluid step; both are measured by ``bench/cost_model.py`` (LIGGGHTS on a packed box, the
-PIMPLE fluid solver on the generated CFD mesh) and kept in the configuration's ``cost``
-section so a site can put its own figures there. DEM steps are the collision-resolving
+``c_dem`` is core-seconds per particle per DEM step, per backend (``cost.
+dem_particle_step_s`` for the coupled CFDEMcoupling code, calibrated on the paper's run;
+``dpmfoam_particle_step_s`` and ``mppic_particle_step_s`` measured here by
+``bench/solver_cost.py`` and the clusters scenes), ``c_cfd`` core-seconds per cell per
+fluid step (``bench/cost_model.py``); all in the configuration's ``cost`` section so a
+site can put its own figures there. DEM steps are the collision-resolving
 steps of the plan (``cases.cfdem.dem_steps``); for the OpenFOAM backends DPMFoam sub-cycles
 the collisions the same way and MPPICFoam takes one particle step per fluid step.
 
@@ -67,7 +69,8 @@ def estimate(case: Case, cfg: Mapping[str, Any], plan: Plan) -> Estimate:
     dem_steps = cfd_steps * per_step
     cells = math.prod(case.shape)
     n = case.n_particles
-    core_s = par["dem_particle_step_s"] * n * dem_steps + par["cfd_cell_step_s"] * cells * cfd_steps
+    c_particle = par.get(f"{backend}_particle_step_s", par["dem_particle_step_s"])
+    core_s = c_particle * n * dem_steps + par["cfd_cell_step_s"] * cells * cfd_steps
     wall_h = par["safety"] * core_s / 3600.0 / tasks
     mem = (
         par["mem_base_mb_per_task"]
