@@ -94,6 +94,9 @@ def main() -> int:
         for name in ("correction.csv", "closure.json"):
             if (res / "closure" / name).is_file():
                 shutil.copy(res / "closure" / name, out / f"{scene}_closure_{name}")
+        for name in ("beyond.json", "two_marker.csv", "two_marker.png", "dynamic_kappa.csv"):
+            if (res / "beyond" / name).is_file():
+                shutil.copy(res / "beyond" / name, out / f"{scene}_beyond_{name}")
         for png in (res / "figures").glob("*.png"):
             shutil.copy(png, out / f"{scene}_{png.name}")
         print(f"copied to {out}")

@@ -1,4 +1,4 @@
-"""Beyond the paper, on a scene's snapshots: the two-marker correction H(phi_f, |w~_z|/v_t)
+"""Beyond the paper, on a scene's snapshots: the two-marker correction C(phi_f, |w~_z|/v_t)
 (:mod:`coarsedrag.twomarker`) and the a-priori dynamic kappa (:mod:`coarsedrag.dynamic`),
 both Eulerian, beside the kappa the analysis fitted.
 
@@ -181,7 +181,7 @@ def _figure(corr: pd.DataFrame, form: str, cfg: Mapping[str, Any], out_png: Path
             )
             ax.set_yticks(np.arange(len(piv.index)) + 0.5)
             ax.set_yticklabels([f"≥ {v:g}" for v in piv.index])
-            fig.colorbar(im, ax=ax, label="H (force ratio)")
+            fig.colorbar(im, ax=ax, label="correction (force ratio) = 1 - H")
         else:
             ax.text(0.5, 0.5, "no reliable bin", ha="center", transform=ax.transAxes)
         ax = axes[1, k]
@@ -197,7 +197,7 @@ def _figure(corr: pd.DataFrame, form: str, cfg: Mapping[str, Any], out_png: Path
                 label=f"slip ≥ {lo:g} v_t",
             )
         ax.set_xlabel(r"$\bar\phi$")
-        ax.set_ylabel("H at fixed slip (95 %)")
+        ax.set_ylabel("correction at fixed slip (95 %)")
         ax.set_ylim(0, 1.3)
         ax.grid(alpha=0.3)
         if len(g):

@@ -2,7 +2,7 @@
 
 ``results/<scene>/closure/`` holds
 
-* ``correction.csv`` -- the fitted correction H(phi_f, Delta_f) = <beta_f>/<beta_WY(phi_f)>
+* ``correction.csv`` -- the fitted correction C(phi_f, Delta_f) = <beta_f>/<beta_WY(phi_f)>
   per particle size (``group``, with its ``Fr_p``), method (``eulerian``: filtered two-fluid;
   ``lagrangian``/``parcel``: coarse Euler-Lagrange, with ``n_p``), Wen & Yu form, filter width
   (``filter_dp`` = Delta_f/d_p, ``filter_over_L`` = Delta_f g/v_t^2) and phi_f bin, with its 95 %
@@ -50,7 +50,7 @@ COLUMNS = {
     "phi_lo": "phi_f bin lower edge",
     "phi_hi": "phi_f bin upper edge",
     "phi_mean": "mean phi_f of the bin's samples",
-    "correction": "H = <beta_f> / <beta_WY(phi_f)>, normalised as closure.json says",
+    "correction": "<beta_f> / <beta_WY(phi_f)> (1 - H in the paper), normalised per closure.json",
     "correction_lo": "95 % interval, lower",
     "correction_hi": "95 % interval, upper",
     "raw": "the raw ratio (not divided by the baseline)",
@@ -218,8 +218,9 @@ class Closure:
         reliable_only: bool = True,
         **which: Any,
     ) -> NDArray[np.float64]:
-        """H at filtered solid fraction ``phi_f`` and filter width ``filter_size`` (in metres,
-        or ``units="dp"`` (Delta_f/d_p) or ``"L"`` (Delta_f g/v_t^2)); ``which``: group,
+        """The correction (1 - H) at filtered solid fraction ``phi_f`` and filter width
+        ``filter_size`` (in metres, or ``units="dp"`` (Delta_f/d_p) or ``"L"``
+        (Delta_f g/v_t^2)); ``which``: group,
         method, form, n_p, direction as in :meth:`select`. NaN outside the table."""
         sel = self.select(**which)
         if reliable_only:
@@ -265,8 +266,8 @@ class Closure:
 def correction(
     phi_f: ArrayLike, filter_size: ArrayLike, closure_dir: str | Path, **kwargs: Any
 ) -> NDArray[np.float64]:
-    """H(phi_f, Delta_f) from ``closure_dir`` (``results/<scene>/closure``); see
-    :meth:`Closure.correction` for the keywords. Example::
+    """The correction <beta_f>/<beta_WY> at (phi_f, Delta_f) from ``closure_dir``
+    (``results/<scene>/closure``); see :meth:`Closure.correction` for the keywords. Example::
 
         from coarsedrag import closure
         h = closure.correction([0.05, 0.1], 0.002, "results/clusters/closure")  # 2 mm cells

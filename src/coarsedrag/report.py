@@ -211,7 +211,7 @@ def _beyond_section(path: Path) -> list[str]:
     png = path.parent / "two_marker.png"
     if png.exists():
         data = base64.b64encode(png.read_bytes()).decode()
-        caption = "H(phi_f, slip): heat map and curves at fixed slip, reliable bins"
+        caption = "correction(phi_f, slip) = 1 - H: heat map and fixed-slip curves, reliable bins"
         out.append(f"<figure><img src='data:image/png;base64,{data}'>"
                    f"<figcaption>{caption}</figcaption></figure>")  # fmt: skip
     dyn = info.get("dynamic_kappa", {})

@@ -71,7 +71,8 @@ def _residual(t: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
 
 
 def corrections(table: pd.DataFrame) -> pd.DataFrame:
-    """H = sum F / sum M per (phi_f, slip) bin, with the bin's count and mean phi_f."""
+    """The correction sum F / sum M (1 - H) per (phi_f, slip) bin, with its count and mean
+    phi_f."""
     out = table.copy()
     out["ratio"], _ = _residual(table)
     out.loc[out["n_used"] == 0, "ratio"] = np.nan
