@@ -22,6 +22,32 @@ import pandas as pd
 from coarsedrag import correlations
 
 
+def step_cost(res: Path, case: str) -> None:
+    """Median CPU-s per fluid step (the solver's ExecutionTime) per 5 tau_p of the run."""
+    import re
+
+    import numpy as np
+
+    from coarsedrag import config
+
+    cfg = config.validate(config.load(res.name))
+    tau = config.case_by_name(cfg, case).tau_p
+    for log in sorted((res / "logs" / "simulate").glob(f"{case}.chunk*.log")):
+        text = log.read_text()
+        rows = re.findall(r"^Time = ([0-9.eE+-]+)$.*?^ExecutionTime = ([0-9.eE+-]+) s", text,
+                          re.M | re.S)  # fmt: skip
+        if len(rows) < 3:
+            continue
+        t, e = np.array(rows, dtype=float).T
+        edges = np.arange(0, t.max() / tau + 5, 5)
+        parts = []
+        for a, b in zip(edges[:-1], edges[1:], strict=False):
+            idx = np.flatnonzero((t >= a * tau) & (t < b * tau))
+            if idx.size > 2:
+                parts.append(f"{a:g}-{b:g} tau_p: {np.median(np.diff(e[idx])):.2f}")
+        print(f"CPU-s per fluid step ({log.name}): " + ", ".join(parts))
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results", type=Path, nargs="?", default=Path("results/clusters"))
@@ -43,6 +69,7 @@ def main() -> int:
                   f"{h['correlation_length_cells']:.2f}  {h['slip_over_wen_yu']:.2f}  "
                   f"{h['pinned_to_jump']}")  # fmt: skip
         print(f"largest Courant number printed: {info.get('courant_max')}")
+        step_cost(res, info["case"])
     corr = pd.read_csv(res / "analysis" / "corrections.csv")
     base = pd.read_csv(res / "analysis" / "baseline.csv")
     for form in ("B", "A"):
