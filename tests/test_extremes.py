@@ -163,3 +163,21 @@ def test_corners_run_clean_through_the_analysis(tmp_path, d_p, phi):
                 if col in data:
                     values = pd.to_numeric(data[col], errors="coerce")
                     assert np.isfinite(values).all(), (fig, col)  # no NaN, no inf drawn
+
+
+def test_the_width_figure_leaves_out_the_one_cell_filter(tmp_path):
+    """Fig. 7's abscissa 1/(Delta_f/d_p - 3) is infinite for one 3 d_p cell: that width is
+    not drawn and not in the figure's data (found by bench/stability.py)."""
+    s = random_snapshot(seed=6)
+    table = _table(s, [1, 3], tmp_path)
+    corr = binning.corrections(table).assign(reliable=True)
+    corr["filter_dp"] = corr["filter_cells"] * 3.0
+    ext = pd.DataFrame(
+        columns=["method", "direction", "phi_lo", "phi_hi", "intercept", "slope",
+                 "intercept_lo", "intercept_hi"]
+    )  # fmt: skip
+    out = tmp_path / "width.png"
+    plotting.correction_vs_width(corr, ext, out, phis=(0.1,))
+    data = pd.read_csv(out.with_suffix(".csv"))
+    assert len(data) and (data["filter_dp"] > 3).all()
+    assert np.isfinite(data.select_dtypes("number").to_numpy(float)).all()
