@@ -180,7 +180,8 @@ def _figure(corr: pd.DataFrame, form: str, cfg: Mapping[str, Any], out_png: Path
                 xs, np.arange(len(piv.index) + 1), piv.to_numpy(), vmin=0, vmax=1.2, cmap="viridis"
             )
             ax.set_yticks(np.arange(len(piv.index)) + 0.5)
-            ax.set_yticklabels([f"≥ {v:g}" for v in piv.index])
+            tops = g.groupby("m2_lo")["m2_hi"].first()
+            ax.set_yticklabels([f"{v:g}–{tops[v]:g}" for v in piv.index])
             fig.colorbar(im, ax=ax, label="correction (force ratio) = 1 - H")
         else:
             ax.text(0.5, 0.5, "no reliable bin", ha="center", transform=ax.transAxes)
@@ -194,7 +195,7 @@ def _figure(corr: pd.DataFrame, form: str, cfg: Mapping[str, Any], out_png: Path
                 marker="o",
                 ms=3,
                 capsize=2,
-                label=f"slip ≥ {lo:g} v_t",
+                label=f"slip {lo:g}–{gg['m2_hi'].iloc[0]:g} v_t",
             )
         ax.set_xlabel(r"$\bar\phi$")
         ax.set_ylabel("correction at fixed slip (95 %)")
