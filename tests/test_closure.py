@@ -14,7 +14,7 @@ import pandas as pd
 import pytest
 
 from coarsedrag import closure, config, stages
-from coarsedrag.synthetic import synthetic_tables
+from coarsedrag.synthetic import synthetic_tables, write_tables
 
 
 @pytest.fixture(scope="module")
@@ -24,13 +24,7 @@ def built(tmp_path_factory):
     name = config.cases(cfg)[0].name
 
     def write(tables, tag):
-        paths = []
-        for k, t in enumerate(tables):
-            path = tmp / tag / f"{k:03d}.parquet"
-            path.parent.mkdir(parents=True, exist_ok=True)
-            t.assign(form="B").to_parquet(path)
-            paths.append(path)
-        return paths
+        return write_tables(tables, tmp / tag)
 
     base = [
         t.assign(sum_force=t["sum_model_force"] * 0.9, sum_num=t["sum_den"] * 0.9)

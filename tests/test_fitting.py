@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 
 from coarsedrag import correlations, fitting
-from coarsedrag.synthetic import KAPPA, synthetic_tables, true_ratio
+from coarsedrag.synthetic import KAPPA, synthetic_tables, true_ratio, write_tables
 
 
 def run(seed, n_boot=200):
@@ -140,13 +140,7 @@ def test_the_analysis_divides_by_the_baseline_and_carries_its_uncertainty(tmp_pa
     name = config.cases(cfg)[0].name
 
     def write(tables, tag):
-        paths = []
-        for k, t in enumerate(tables):
-            path = tmp_path / tag / f"{k:03d}.parquet"
-            path.parent.mkdir(parents=True, exist_ok=True)
-            t.assign(form="B").to_parquet(path)
-            paths.append(path)
-        return paths
+        return write_tables(tables, tmp_path / tag)
 
     main = synthetic_tables(6)["case"]
     rng = np.random.default_rng(0)

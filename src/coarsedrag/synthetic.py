@@ -4,6 +4,8 @@ tests of :mod:`coarsedrag.fitting` and by ``bench/interval_coverage.py``."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 
@@ -60,3 +62,14 @@ def synthetic_tables(seed, snapshots=20, rho=0.5, sigma=0.03):
             )
         tables.append(pd.concat(rows, ignore_index=True))
     return {"case": tables}
+
+
+def write_tables(tables, directory: Path, form: str = "B") -> list[Path]:
+    """Write per-snapshot tables as ``directory/000.parquet, ...`` (one Wen & Yu form)."""
+    paths = []
+    for k, t in enumerate(tables):
+        path = Path(directory) / f"{k:03d}.parquet"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        t.assign(form=form).to_parquet(path)
+        paths.append(path)
+    return paths
