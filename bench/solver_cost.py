@@ -2,11 +2,11 @@
 side by side on the same generated case (the demo box by default), serially.
 
 From the solver's own log: ``ExecutionTime`` (CPU-s of the process) and ``ClockTime``
-(wall-s) after every fluid step. Start-up is what the solver spent before its first step
-(reading, building the cloud); the stepping cost is the difference between the first and
-the last step's figures over the steps between them. Also prints the cost model's
-prediction for the same stepping (``cost.dem_particle_step_s`` and ``cost.cfd_cell_step_s``
-of the config), so that its defaults can be checked against this machine.
+(wall-s) after every fluid step. Set-up and start-up is the run's wall time less the
+steps' (ClockTime is whole seconds: about +-1 s); the stepping cost is the difference
+between the first and the last step's figures over the steps between them. Also prints
+the cost model's prediction for the same stepping (the backend's particle-step figure and
+``cost.cfd_cell_step_s`` of the config), so that its defaults can be checked here.
 
     .venv/bin/python bench/solver_cost.py [--scene demo] [--steps 40] [--mppic-steps 400]
 """
@@ -21,7 +21,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from coarsedrag import config, packing, runner
+from coarsedrag import config, cost, packing, runner
 from coarsedrag.cases import dpmfoam, plan
 
 STEP = re.compile(r"^ExecutionTime = ([0-9.eE+-]+) s\s+ClockTime = ([0-9.eE+-]+) s", re.M)
@@ -59,7 +59,7 @@ def run(cfg: dict, case, steps: int, collisions: bool, x, tmp: Path, name: str) 
     per_cpu = (cpu1 - cpu0) / n
     substeps = p.collision_substeps if collisions else 1
     par = c["cost"]
-    predicted = par["dem_particle_step_s"] * case.n_particles * substeps + par[
+    predicted = cost.particle_step_s(par, c["backend"]) * case.n_particles * substeps + par[
         "cfd_cell_step_s"
     ] * math.prod(case.shape)
     return {
@@ -67,7 +67,8 @@ def run(cfg: dict, case, steps: int, collisions: bool, x, tmp: Path, name: str) 
         "steps": len(times),
         "substeps": substeps,
         "total_wall": total,
-        "startup_cpu": cpu0 - per_cpu,  # what came before the first step
+        # set-up, meshing and start-up: the run's wall time less its steps' wall time
+        "startup_wall": total - len(times) * (wall1 - wall0) / n,
         "step_cpu": per_cpu,
         "step_wall": (wall1 - wall0) / n,
         "per_particle_step": per_cpu / (case.n_particles * substeps),
@@ -97,7 +98,7 @@ def main() -> None:
         ):
             rows.append(run(cfg, case, steps, collisions, x, Path(tmp), name))
     print(
-        "| solver | fluid steps (substeps each) | run_case wall | solver start-up CPU | "
+        "| solver | fluid steps (substeps each) | run_case wall | set-up + start-up wall | "
         "CPU-s per fluid step | wall-s per fluid step | CPU-s per particle-step | "
         "CPU-s per particle per simulated s | cost model per fluid step |"
     )
@@ -106,7 +107,7 @@ def main() -> None:
         ratio = r["step_cpu"] / r["predicted_step"]
         print(
             f"| {r['solver']} | {r['steps']} ({r['substeps']}) | {r['total_wall']:.1f} s | "
-            f"{r['startup_cpu']:.2f} s | {r['step_cpu']:.4g} | {r['step_wall']:.4g} | "
+            f"{r['startup_wall']:.1f} s | {r['step_cpu']:.4g} | {r['step_wall']:.4g} | "
             f"{r['per_particle_step']:.3g} | {r['per_particle_sim_s']:.3g} | "
             f"{r['predicted_step']:.4g} (measured / model {ratio:.2f}) |"
         )

@@ -59,6 +59,11 @@ class Estimate:
         )
 
 
+def particle_step_s(par: Mapping[str, Any], backend: str) -> float:
+    """Core-seconds per particle per particle step of ``backend`` (the ``cost`` section)."""
+    return float(par.get(f"{backend}_particle_step_s", par["dem_particle_step_s"]))
+
+
 def estimate(case: Case, cfg: Mapping[str, Any], plan: Plan) -> Estimate:
     """The cost of ``case`` under ``plan`` with the (validated) config's cost figures."""
     par = {k: float(v) for k, v in cfg["cost"].items()}
@@ -69,8 +74,9 @@ def estimate(case: Case, cfg: Mapping[str, Any], plan: Plan) -> Estimate:
     dem_steps = cfd_steps * per_step
     cells = math.prod(case.shape)
     n = case.n_particles
-    c_particle = par.get(f"{backend}_particle_step_s", par["dem_particle_step_s"])
-    core_s = c_particle * n * dem_steps + par["cfd_cell_step_s"] * cells * cfd_steps
+    core_s = (
+        particle_step_s(par, backend) * n * dem_steps + par["cfd_cell_step_s"] * cells * cfd_steps
+    )
     wall_h = par["safety"] * core_s / 3600.0 / tasks
     mem = (
         par["mem_base_mb_per_task"]

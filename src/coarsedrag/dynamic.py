@@ -51,8 +51,8 @@ def model(phi: FloatArray, f: float, w: FloatArray, phi_max: float) -> FloatArra
 
 def drift_flux(phi: FloatArray, u_g: FloatArray, width: int, axis: int = 2) -> FloatArray:
     """D = <phi u_g>_Delta - phi_bar u~_g along ``axis``, from the fine fields."""
-    _, ug = filtering.favre_filter(1.0 - phi, u_g[..., axis], width)
-    phi_bar = filtering.box_filter(phi, width)
+    gas, ug = filtering.favre_filter(1.0 - phi, u_g[..., axis], width)
+    phi_bar = 1.0 - gas
     return filtering.box_filter(phi * u_g[..., axis], width) - phi_bar * ug
 
 
