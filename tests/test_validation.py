@@ -112,17 +112,45 @@ def test_homogeneous_suspension_slip_and_momentum_budget(tmp_path):
     assert rate is not None and rate.t0 >= corrections[0]["time"] and abs(rate.rate) < 0.01
     assert np.mean([s.mean_slip()[2] for s in snaps]) > local  # the self-induced velocity
     # the drag recomputed from the snapshot as the solver computes it matches what the solver
-    # itself transferred to the gas in that step (kinematicCloud:UTrans), in total and per cell
-    s = snaps[-1]
-    transfer = -openfoam.read_momentum_transfer(tmp_path / "run", p.snapshot_times[-1]) / p.dt
-    drag = checks.solver_drag(s, "cell")
-    assert drag[:, 2].sum() == pytest.approx(transfer[..., 2].sum(), rel=0.01)
+    # itself transferred to the gas in that step (kinematicCloud:UTrans), in total and per cell,
+    # in both snapshots
+    for t, s in zip(p.snapshot_times, snaps, strict=True):
+        transfer = -openfoam.read_momentum_transfer(tmp_path / "run", t)[..., 2] / p.dt
+        drag = checks.solver_drag(s, "cell")[:, 2]
+        assert drag.sum() == pytest.approx(transfer.sum(), rel=0.01)
+        every, clean, n_clean = _per_cell_mismatch(s, drag, transfer, p.dt)
+        # Per cell, the mismatch comes from particles that change cells during the step's ~100
+        # collision sub-cycles (the solver applies each sub-cycle's drag in the cell the
+        # particle is in then; the snapshot knows only where it ended): over every cell it was
+        # 9.5-12.6 % rms in four snapshots of two runs, over the cells no particle can have
+        # entered or left in the step 3.1-3.9 % (57-60 of 128 cells). README quotes both.
+        assert every < 0.2, every
+        assert n_clean >= 20 and clean < 0.06, (clean, n_clean)
+        assert clean < every
+
+
+def _per_cell_mismatch(s, drag, transfer, dt):
+    """rms of (drag summed per cell - the solver's transfer) / rms transfer, over every cell
+    and over the cells that no particle can have entered or left during the step (no particle
+    within 1.5 |v| dt of a face of the cell, on either side); and how many such cells."""
     ijk = np.floor(s.x / s.spacing).astype(int)
     per_cell = np.zeros(s.shape)
-    np.add.at(per_cell, (ijk[:, 0], ijk[:, 1], ijk[:, 2]), drag[:, 2])
-    # per cell less closely: during the step's collision sub-cycles particles change cells
-    rms = np.sqrt(np.mean((per_cell - transfer[..., 2]) ** 2) / np.mean(transfer[..., 2] ** 2))
-    assert rms < 0.1, rms  # README: 7 % (seen), tested below 10 %
+    np.add.at(per_cell, tuple(ijk.T), drag)
+    reach = 1.5 * np.abs(s.v) * dt
+    touched = np.zeros(s.shape, bool)
+    for corner in np.array(np.meshgrid([-1, 1], [-1, 1], [-1, 1])).T.reshape(-1, 3):
+        other = np.floor((s.x + corner * reach) / s.spacing).astype(int) % np.array(s.shape)
+        near = np.any(other != ijk, axis=1)
+        touched[tuple(other[near].T)] = True
+        touched[tuple(ijk[near].T)] = True
+
+    def rms(mask):
+        return float(
+            np.sqrt(np.mean((per_cell - transfer)[mask] ** 2) / np.mean(transfer[mask] ** 2))
+        )
+
+    everywhere = np.ones(s.shape, bool)
+    return rms(everywhere), rms(~touched), int((~touched).sum())
 
 
 # The corners of the parameter space run through the whole chain in tests/test_extremes.py.
