@@ -109,6 +109,21 @@ def main() -> int:
     print(
         kap[cols].to_string(index=False, float_format=lambda v: f"{v:.3g}") if len(kap) else "none"
     )
+    beyond = summary.get("beyond")
+    if beyond:
+        ex = pd.DataFrame(beyond["two_marker"]["explained"])
+        if len(ex):
+            print("\n== share of the one-marker scatter a second marker explains (1 - R_2D/R_1D)")
+            piv = ex.pivot_table(
+                index=["case", "method", "filter_dp"], columns="marker", values="explained"
+            )
+            print(piv.to_string(float_format=lambda v: f"{v:.1%}"))
+        dyn = pd.DataFrame(beyond["dynamic_kappa"]["per_width"])
+        if len(dyn):
+            print("\n== dynamic K (Germano, a priori) against K_true, per width")
+            cols = ["case", "Fr_p", "filter_dp", "K_dynamic_mean", "K_dynamic_sd", "K_true_mean",
+                    "K_true_sd", "snapshots"]  # fmt: skip
+            print(dyn[cols].to_string(index=False, float_format=lambda v: f"{v:.3g}"))
     print(f"\nintervals: {summary['interval']}")
     if args.copy is not None:
         out = args.copy

@@ -120,6 +120,30 @@ properties:
       phi_max: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.587}
       min_bin_count: {type: integer, minimum: 1, default: 30}
       min_slip: {type: number, minimum: 0, default: 1.0e-6}
+      beyond:
+        type: object
+        additionalProperties: false
+        description: "the `beyond` stage (src/coarsedrag/beyond.py): two-marker tables and the a-priori dynamic kappa"
+        properties:
+          markers:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {enum: [slip, phi_variance]}
+            default: [slip, phi_variance]
+            description: "second markers beside phi_f: slip = |w~_z| / v_t; phi_variance = <phi^2>_G - phi_f^2 (the filtered phi variance)"
+          methods:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {enum: [eulerian, lagrangian]}
+            default: [eulerian, lagrangian]
+            description: "which filtered corrections get the two-marker tables (the Lagrangian one per particle)"
+          test_extra:
+            type: integer
+            minimum: 1
+            default: 2
+            description: "the dynamic procedure's test filter: Delta + this many cells"
       resolved_force:
         enum: [solver, recomputed]
         default: solver

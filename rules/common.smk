@@ -78,6 +78,9 @@ ANALYSIS = [
 ]
 
 CLOSURE = [f"{RES}/closure/{name}" for name in ("correction.csv", "closure.json")]
+# what filter_snapshot depends on: the analysis settings less the `beyond` stage's (changing
+# those must not re-filter every snapshot)
+FILTER_ANALYSIS = {k: v for k, v in config["analysis"].items() if k != "beyond"}
 BEYOND = [
     f"{RES}/beyond/{name}"
     for name in ("beyond.json", "two_marker.csv", "two_marker.png", "dynamic_kappa.csv")

@@ -10,7 +10,7 @@ rule filter_snapshot:
     conda:
         "../envs/analysis.yaml"
     params:
-        analysis=config["analysis"],
+        analysis=FILTER_ANALYSIS,
         solver=config["solver"],
     script:
         "../scripts/filter_snapshot.py"
@@ -38,6 +38,7 @@ rule analyse:
     input:
         tables=get_all_snapshot_tables(),
         baseline=get_baseline_tables(),
+        beyond=BEYOND[0],
     output:
         ANALYSIS,
         summary=f"{RES}/summary.json",
@@ -68,7 +69,6 @@ rule closure:
 rule beyond:
     input:
         snapshots=get_snapshots(),
-        summary=f"{RES}/summary.json",
     output:
         BEYOND,
     log:

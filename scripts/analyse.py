@@ -20,4 +20,5 @@ stages.analyse(
     Path(snakemake.output[0]).parent,
     Path(snakemake.output.summary),
     baseline_tables=by_case(snakemake.input.baseline),
+    beyond_path=Path(snakemake.input.beyond),
 )

@@ -1,5 +1,6 @@
-"""Beyond the paper: the two-marker correction and the a-priori dynamic kappa."""
+"""Beyond the paper: the two-marker corrections and the a-priori dynamic kappa."""
 
+import sys
 from collections import defaultdict
 from pathlib import Path
 
@@ -11,6 +12,6 @@ for path in map(Path, snakemake.input.snapshots):
 beyond.run(
     snapshots,
     snakemake.config,
-    Path(snakemake.input.summary),
     Path(snakemake.output[0]).parent,
+    progress=lambda text: print(f"[beyond] {text}", file=sys.stderr, flush=True),
 )

@@ -94,3 +94,46 @@ def test_the_share_of_scatter_the_slip_explains():
     assert abs(b0) < 0.02  # H depends on phi only: the slip explains (almost) nothing
     with pytest.raises(KeyError):
         twomarker.collapse(pd.DataFrame({"x": [1]}))
+
+
+def test_the_phi_variance_field_is_the_box_variance():
+    """<phi^2>_G - phi_f^2 against a brute-force periodic box variance; 0 for a uniform field
+    and at one cell (no sub-filter variance)."""
+    rng = np.random.default_rng(3)
+    phi = rng.uniform(0.0, 0.4, (6, 5, 7))
+    got = twomarker.phi_variance(phi, 3)
+    i, j, k = 2, 0, 6
+    block = np.take(np.take(np.take(phi, range(i - 1, i + 2), 0, mode="wrap"),
+                            range(j - 1, j + 2), 1, mode="wrap"),
+                    range(k - 1, k + 2), 2, mode="wrap")  # fmt: skip
+    assert got[i, j, k] == pytest.approx(block.var(), rel=1e-12)
+    assert (got >= 0).all()
+    assert np.all(twomarker.phi_variance(phi, 1) < 1e-15)
+    assert np.all(twomarker.phi_variance(np.full((5, 5, 5), 0.1), 3) < 1e-15)
+
+
+def test_a_phi_variance_marker_collapses_and_explains():
+    """The variance marker's table sums to the one-marker table; where H depends on the
+    variance it explains the scatter, where it does not it explains nothing."""
+    rng = np.random.default_rng(4)
+    s = samples(noise=0.02, slip_matters=False)
+    var = rng.uniform(0.0, 0.02, s.phi_f.size)
+    edges = twomarker.PHI_VARIANCE_EDGES
+    marker = twomarker.variance_marker(s, var)
+    two = twomarker.joint_table(s, PHI_EDGES, V_T, 3.0, slip_edges=edges, marker=marker)
+    one = binning.bin_samples(s, PHI_EDGES, 3.0).sort_values(binning.KEYS).reset_index(drop=True)
+    back = twomarker.collapse(two)
+    for col in binning.SUMS:
+        np.testing.assert_allclose(back[col], one[col], rtol=1e-12, atol=1e-300)
+    nothing = twomarker.explained(two)
+    assert abs(nothing[nothing["form"] == "B"]["explained"].iloc[0]) < 0.02
+    # now let H fall with the variance: the force is rescaled by a factor of the marker's bin
+    j = np.searchsorted(edges, var, side="right") - 1
+    scaled = coarsening.Samples(
+        "eulerian", 3, 1, s.phi_f, {"z": s.force["z"] * (1.0 - 0.1 * j)}, s.slip, s.beta_model
+    )
+    two = twomarker.joint_table(scaled, PHI_EDGES, V_T, 3.0, slip_edges=edges, marker=marker)
+    some = twomarker.explained(two)
+    assert some[some["form"] == "B"]["explained"].iloc[0] > 0.8
+    with pytest.raises(ValueError, match="phi-variance values"):
+        twomarker.variance_marker(s, var[:-1])

@@ -177,7 +177,12 @@ def test_smoke_scene_end_to_end(tmp_path):
     info = json.loads((res / "beyond" / "beyond.json").read_text())
     assert info["two_marker"]["explained"] and "dynamic_kappa" in info
     two = pd.read_csv(res / "beyond" / "two_marker.csv")
-    assert {"m2_lo", "m2_hi", "ratio", "ratio_lo", "ratio_hi"} <= set(two.columns)
+    assert {"m2_lo", "m2_hi", "ratio", "ratio_lo", "ratio_hi", "marker"} <= set(two.columns)
+    # both markers, both methods by default, and the whole of it in summary.json too
+    assert set(two["marker"]) == {"slip", "phi_variance"}
+    assert set(two["method"]) == {"eulerian", "lagrangian"}
+    assert summary["beyond"]["two_marker"] == info["two_marker"]
+    assert "fitted_kappa" in summary["beyond"]["dynamic_kappa"]
     # the closure file: the one-cell Lagrangian rows are the identity, read back through it
     from coarsedrag import closure
 

@@ -135,7 +135,7 @@ def write_html(
             f"{html.escape(_caption(fig))}</figcaption></figure>"
         )
     if beyond is not None and Path(beyond).exists():
-        parts += _beyond_section(Path(beyond))
+        parts += _beyond_section(Path(beyond), json.loads(Path(summary).read_text()))
     corr = tables.get("corrections")
     if corr is not None:
         parts.append("<h2>Corrections (populated bins)</h2>")
@@ -195,23 +195,31 @@ def write_html(
     return out
 
 
-def _beyond_section(path: Path) -> list[str]:
-    """The two-marker correction and the dynamic kappa (``beyond.json`` and its figure)."""
-    info = json.loads(path.read_text())
+def _beyond_section(path: Path, summary: Mapping[str, Any]) -> list[str]:
+    """The two-marker corrections and the dynamic kappa (the summary's ``beyond``, else
+    ``beyond.json``, and its figure)."""
+    info = summary.get("beyond") or json.loads(path.read_text())
     out = ["<h2>Beyond the paper: a second marker and the dynamic kappa</h2>"]
     two = info.get("two_marker", {})
-    out.append(f"<p>Second marker: {html.escape(str(two.get('marker', '')))}. Explained: "
-               f"{html.escape(str(two.get('explained_means', '')))}.</p><ul>")  # fmt: skip
-    for r in two.get("explained", []):
-        share = r.get("explained")
-        text = "n/a" if share is None else f"{share:.1%}"
-        out.append(f"<li>{html.escape(str(r.get('case')))}, Delta_f = {r['filter_dp']:g} d_p: "
-                   f"{text}</li>")  # fmt: skip
-    out.append("</ul>")
+    markers = two.get("markers", {})
+    names = "; ".join(f"{k}: {v.get('what', '')}" for k, v in markers.items())
+    out.append(f"<p>Second markers: {html.escape(names)}. Explained: "
+               f"{html.escape(str(two.get('explained_means', '')))}.</p>")  # fmt: skip
+    ex = pd.DataFrame(two.get("explained", []))
+    if len(ex) and "explained" in ex:
+        if "marker" not in ex:
+            ex["marker"] = "slip"
+        piv = ex.pivot_table(
+            index=["case", "method", "filter_dp"], columns="marker", values="explained"
+        )
+        out.append(piv.to_html(float_format=lambda v: f"{v:.1%}"))
     png = path.parent / "two_marker.png"
     if png.exists():
         data = base64.b64encode(png.read_bytes()).decode()
-        caption = "correction(phi_f, slip) = 1 - H: heat map and fixed-slip curves, reliable bins"
+        caption = (
+            "correction(phi_f, second marker) = 1 - H: heat map and curves at a fixed marker "
+            "bin, reliable bins, the first configured method (every method in two_marker.csv)"
+        )
         out.append(f"<figure><img src='data:image/png;base64,{data}'>"
                    f"<figcaption>{caption}</figcaption></figure>")  # fmt: skip
     dyn = info.get("dynamic_kappa", {})

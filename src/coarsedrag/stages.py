@@ -308,13 +308,16 @@ def analyse(
     *,
     n_boot: int = 400,
     baseline_tables: Mapping[str, Sequence[Path]] | None = None,
+    beyond_path: Path | None = None,
 ) -> dict[str, Any]:
     """Corrections with intervals, Delta_f -> infinity limits and kappa per particle size,
     in both Wen & Yu forms; raw and divided by the self-induced-velocity baseline measured
     on the early snapshots (``baseline_tables``), where there are any.
 
     Writes ``corrections.csv``, ``extrapolation.csv``, ``kappa.csv`` (and ``baseline.csv``)
-    to ``outdir`` and the machine-readable summary to ``summary_path``.
+    to ``outdir`` and the machine-readable summary to ``summary_path``; with ``beyond_path``
+    (the ``beyond`` stage's ``beyond.json``) the summary carries it under ``beyond``, with the
+    kappa fitted here that its dynamic K is compared with.
     """
     from . import fitting
 
@@ -448,6 +451,12 @@ def analyse(
         "extrapolation": _records(ext_df),
         "corrections": _records(corr_df[corr_df["n_used"] > 0]),
     }
+    if beyond_path is not None:
+        from . import beyond
+
+        extra = json.loads(Path(beyond_path).read_text())
+        extra["dynamic_kappa"]["fitted_kappa"] = beyond.fitted_kappa(summary, extra["form"])
+        summary["beyond"] = extra
     atomic.write_json(summary_path, summary)
     return summary
 

@@ -1,10 +1,12 @@
-"""A second marker beside phi_f: the dimensionless filtered slip |w~_z| / v_t.
+"""A second marker beside phi_f: the dimensionless filtered slip |w~_z| / v_t, or the
+filtered phi variance <phi'^2> = <phi^2>_G - phi_f^2.
 
 The paper bins the correction by phi_f alone; the authors' later post-processing
 (``aliozel/coarseningFoam``, ``JointH_VelSlip_*``) bins it jointly by phi_f and the filtered
-slip. Here the joint table is the additive table of :mod:`coarsedrag.binning` with a second
-key (``m2_lo``, ``m2_hi``): snapshots, cases and jobs still combine by summation, and summed
-over the slip bins it is the one-marker table exactly.
+slip, and names the sub-filter phi variance as the other candidate. Here the joint table
+is the additive table of :mod:`coarsedrag.binning` with a second key (``m2_lo``,
+``m2_hi``): snapshots, cases and jobs still combine by summation, and summed over the
+marker's bins it is the one-marker table exactly.
 
 How much of the one-marker correction's scatter the slip explains is measured with the
 force-ratio estimator's own residual, from the sums alone: in a bin with correction H,
@@ -23,6 +25,30 @@ from .coarsening import Samples
 
 #: the default slip bins, in units of v_t (Stokes, tau_p g)
 SLIP_EDGES = np.array([0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, np.inf])
+#: the default bins of the filtered phi variance (dimensionless; Poisson noise of ~5
+#: particles per cell at <phi> = 0.1 is ~2e-3 at the grid, ~1e-4 at 3 cells)
+PHI_VARIANCE_EDGES = np.array([0.0, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, np.inf])
+#: the second markers, their default bins and what they are
+MARKERS: dict[str, tuple[np.ndarray, str]] = {
+    "slip": (SLIP_EDGES, "|w~_z| / v_t (v_t = tau_p g)"),
+    "phi_variance": (PHI_VARIANCE_EDGES, "<phi'^2> = <phi^2>_G - phi_f^2 (box filter)"),
+}
+
+
+def phi_variance(phi: np.ndarray, width: int) -> np.ndarray:
+    """The filtered phi variance <phi^2>_G - <phi>_G^2 on the grid (box filter of ``width``
+    cells, periodic), clipped at 0 against round-off."""
+    from .filtering import box_filter
+
+    return np.maximum(box_filter(phi * phi, width) - box_filter(phi, width) ** 2, 0.0)
+
+
+def variance_marker(samples: Samples, values: np.ndarray) -> dict[str, np.ndarray]:
+    """The same phi-variance value for every direction of ``samples`` (one per sample)."""
+    values = np.asarray(values, dtype=float).ravel()
+    if values.shape != samples.phi_f.shape:
+        raise ValueError(f"{values.size} phi-variance values for {samples.phi_f.size} samples")
+    return {d: values for d in samples.slip}
 
 
 def slip_marker(samples: Samples, v_t: float) -> dict[str, np.ndarray]:
@@ -38,14 +64,16 @@ def joint_table(
     *,
     slip_edges: np.ndarray = SLIP_EDGES,
     min_slip: float = 1e-6,
+    marker: dict[str, np.ndarray] | None = None,
 ) -> pd.DataFrame:
-    """The additive (phi_f, |w~|/v_t) table of one method and width."""
+    """The additive (phi_f, |w~|/v_t) table of one method and width; with ``marker`` (per
+    direction, e.g. :func:`variance_marker`) binned by ``slip_edges``, that marker's table."""
     return bin_samples(
         samples,
         phi_edges,
         cell_dp,
         min_slip,
-        marker=slip_marker(samples, v_t),
+        marker=slip_marker(samples, v_t) if marker is None else marker,
         marker_edges=np.asarray(slip_edges, dtype=float),
     )
 
@@ -83,7 +111,7 @@ def corrections(table: pd.DataFrame) -> pd.DataFrame:
 
 def explained(table: pd.DataFrame) -> pd.DataFrame:
     """Per (method, form, direction, width, n_p): the share of the one-marker residual
-    scatter the slip marker explains, 1 - R_2D / R_1D."""
+    scatter the second marker explains, 1 - R_2D / R_1D."""
     one = collapse(table)
     _, r1 = _residual(one)
     _, r2 = _residual(table)
