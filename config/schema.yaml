@@ -70,6 +70,12 @@ properties:
       tasks: {type: integer, minimum: 1, default: 1}
       interpolation: {enum: [cell, cellPoint], default: cell}
       cfl: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.3}
+      max_courant:
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        maximum: 1
+        default: null
+        description: "dpmfoam/mppic: OpenFOAM's adjustable step (adjustTimeStep, maxCo = this, maxDeltaT = the plan's step from cfl): the step shrinks where clusters raise the gas speed and the snapshots are still written at their exact times (writeControl adjustableRunTime); null: the plan's fixed step"
       collision_resolution_steps: {type: integer, minimum: 5, default: 12}
       impact_speed_vt: {type: number, exclusiveMinimum: 0, default: 2.0}
       write_format:

@@ -20,15 +20,17 @@ def have_openfoam() -> bool:
 needs_openfoam = pytest.mark.skipif(not have_openfoam(), reason="OpenFOAM (DPMFoam) not installed")
 
 
-def smoke_template(directory, *, tasks: int, schedule: dict, domain: dict | None = None):
-    """The smoke case (its box changed by ``domain``) with ``schedule`` and ``tasks`` ranks,
-    randomly packed (seed 1), written as a DPMFoam template in ``directory``:
-    (config, case, plan, template directory)."""
+def smoke_template(
+    directory, *, tasks: int, schedule: dict, domain: dict | None = None, solver: dict | None = None
+):
+    """The smoke case (its box changed by ``domain``, its solver settings by ``solver``) with
+    ``schedule`` and ``tasks`` ranks, randomly packed (seed 1), written as a DPMFoam template
+    in ``directory``: (config, case, plan, template directory)."""
     from coarsedrag import config, packing
     from coarsedrag.cases import dpmfoam, plan
 
     cfg = config.load("smoke")
-    cfg["solver"]["tasks"] = tasks
+    cfg["solver"] = {**cfg.get("solver", {}), **(solver or {}), "tasks": tasks}
     cfg["schedule"] = dict(schedule)
     if domain is not None:
         cfg["domain"] = dict(domain)

@@ -169,6 +169,20 @@ def test_binary_output_is_refused_for_cfdem_only():
     assert config.validate(demo)["solver"]["write_format"] == "binary"
 
 
+def test_the_adjustable_step_is_for_openfoam_backends_only():
+    cfg = config.load("paper")
+    cfg["backend"] = "cfdem"
+    cfg["solver"]["max_courant"] = 0.3
+    with pytest.raises(config.ConfigError, match="max_courant: the adjustable step is for"):
+        config.validate(cfg)
+    cfg["backend"] = "mppic"
+    assert config.validate(cfg)["solver"]["max_courant"] == 0.3
+    assert config.validate(config.load())["solver"]["max_courant"] is None  # the default
+    cfg["solver"]["max_courant"] = 1.5  # above any explicit scheme's limit
+    with pytest.raises(config.ConfigError, match="max_courant"):
+        config.validate(cfg)
+
+
 def test_a_closure_refuses_filters_wider_than_a_third_of_the_lateral_box():
     cfg = config.load("workstation")  # 48 d_p = 16 cells across: widths up to 5 cells
     cfg["analysis"]["filter_cells"] = [1, 3, 7]

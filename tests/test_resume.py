@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -235,3 +236,52 @@ def test_baseline_snapshots_are_written_across_a_chunk_that_ends_before_them(tmp
     cfg = config.load("smoke")
     cfg["schedule"] = schedule
     assert stages.baseline_keys(config.validate(cfg), case) == ["b01", "b02", "b03"]
+
+
+def test_legs_of_the_adjustable_step_start_on_their_write_grid():
+    """adjustableRunTime counts writes from the time a run starts at: a leg that would start
+    off its grid (a chunk end inside the baseline, the last baseline time) first goes to the
+    grid's next time. Baseline every 3, snapshots every 2, warm-up end 10, end 12."""
+    assert runner._stops(0, 10, 12, [3, 6, 9]) == [9, 10, 12]  # the fixed step: unchanged
+    assert runner._stops(0, 10, 12, [3, 6, 9], (3, 2)) == [9, 10, 12]
+    assert runner._stops(2, 10, 12, [3, 6, 9], (3, 2)) == [3, 9, 10, 12]
+    assert runner._stops(0, 0, 11, [3, 6, 9], (3, 2)) == [9, 10, 11]
+    assert runner._stops(12, 10, 12, [3, 6, 9], (3, 2)) == []
+
+
+@needs_openfoam
+@pytest.mark.solver
+def test_the_adjustable_step_writes_every_planned_time_exactly(tmp_path):
+    """solver.max_courant: OpenFOAM adjusts the step (never above the plan's) to hold the
+    Courant number at the limit, and every planned time -- a chunk end inside the baseline,
+    the baseline times (every 3 plan steps), the warm-up's end, the snapshots (every 2) --
+    is written once, at its exact time, on two ranks. (Seen: maxCo 0.05 holds the printed
+    maximum at 0.050-0.061 once the gas has started; the one step after the first restart
+    prints 0.097, the Courant number of the plan's step before OpenFOAM shrinks it.)"""
+    from coarsedrag.readers import openfoam
+
+    from .conftest import smoke_template
+
+    schedule = {"warmup_tau": 0.05, "snapshot_every_tau": 0.01, "snapshots": 2}
+    schedule |= {"baseline_snapshots": 3, "baseline_until_tau": 0.3}
+    _, case, p, tmpl = smoke_template(
+        tmp_path / "tmpl", tasks=2, schedule=schedule, solver={"max_courant": 0.05}
+    )
+    assert (p.baseline_every, p.steps_per_snapshot) == (3, 2)
+    run, log = tmp_path / "run", tmp_path / "log.txt"
+    runner.run_case(tmpl, run, log, tasks=2, until=2 * p.dt)
+    done = runner.run_case(tmpl, run, log, tasks=2)
+    warm = p.warmup_intervals * p.steps_per_snapshot * p.dt
+    wanted = sorted({2 * p.dt, *p.baseline_times, warm, *p.snapshot_times})
+    written = [t for t in done["written"] if t > 0]
+    assert len(written) == len(wanted), (written, wanted)
+    np.testing.assert_allclose(written, wanted, rtol=1e-9)
+    text = log.read_text()
+    steps = [float(v) for v in re.findall(r"(?m)^deltaT = (\S+)", text)]
+    courant = [float(v) for v in re.findall(r"(?m)^Courant Number mean: \S+ max: (\S+)", text)]
+    assert max(steps) <= p.dt * (1 + 1e-9)
+    assert len(steps) > 2 * round(p.snapshot_times[-1] / p.dt)  # the step was cut, often
+    assert max(courant[4:]) < 0.05 * 1.3, courant
+    assert done["courant_max"] == pytest.approx(max(courant))
+    snap = openfoam.read_snapshot(run, p.snapshot_times[-1])
+    assert snap.n_particles == case.n_particles and np.isfinite(snap.u_g).all()

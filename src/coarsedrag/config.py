@@ -196,6 +196,11 @@ def semantic_problems(cfg: Mapping[str, Any]) -> list[str]:
                     f"analysis.parcel_sizes: n_p = {n_p} exceeds the {n} particles of case "
                     f"{case_id(case['d_p'], case['phi'])}"
                 )
+    if cfg["backend"] == "cfdem" and cfg["solver"].get("max_courant") is not None:
+        problems.append(
+            "solver.max_courant: the adjustable step is for dpmfoam and mppic; cfdem couples "
+            "at a fixed CFD step (leave it null)"
+        )
     if cfg["backend"] == "cfdem" and cfg["solver"]["tasks"] < 1:
         problems.append("solver.tasks: cfdem needs at least one task")
     if cfg["backend"] == "cfdem" and cfg["solver"]["write_format"] != "ascii":

@@ -9,6 +9,7 @@ moved aside to ``incomplete/`` (never deleted) before the restart.
 from __future__ import annotations
 
 import json
+import math
 import os
 import re
 import shutil
@@ -416,14 +417,28 @@ def _time_dirs_at(rundir: Path, t: float, dt: float) -> list[Path]:
     return found
 
 
+def _on_grid(t: float, interval: float) -> bool:
+    """Whether ``t`` is a whole number of ``interval`` (to round-off)."""
+    return abs(t / interval - round(t / interval)) < 1e-6
+
+
 def _stops(
-    latest: float, warm: float, end_time: float, baseline: Sequence[float] = ()
+    latest: float,
+    warm: float,
+    end_time: float,
+    baseline: Sequence[float] = (),
+    grids: tuple[float, float] | None = None,
 ) -> list[float]:
     """Where the solver, now at ``latest``, stops on the way to ``end_time``: there, first at
     the last baseline snapshot it reaches (``baseline``: their times; they are written more
     often, so that leg ends on one of them) and at the end of the warm-up ``warm`` (when the
     run is before them), so that the drive is corrected before the first snapshot. Nothing
-    when the run is already at ``end_time``."""
+    when the run is already at ``end_time``.
+
+    With ``grids`` (the baseline and the snapshot interval in seconds, for the adjustable
+    step: OpenFOAM's adjustableRunTime counts write times from the time a run starts at),
+    also wherever a leg would start off its write grid: at the next time on that grid, so
+    that the leg there writes once, at its end, and the next starts on the grid."""
     if latest >= end_time * (1 - 1e-9):
         return []
     reached = [t for t in baseline if t <= end_time * (1 + 1e-9)]
@@ -431,7 +446,32 @@ def _stops(
     for t in (reached[-1] if reached else 0.0, warm):
         if 0 < t and latest < t * (1 - 1e-9) and t < end_time * (1 - 1e-9) and t not in out:
             out.append(t)
-    return [*out, end_time]
+    out.append(end_time)
+    if grids is None:
+        return out
+    aligned: list[float] = []
+    cur = latest
+    for stop in out:
+        grid = _write_grid(stop, baseline, grids)
+        if not _on_grid(cur, grid):
+            nxt = math.ceil(cur / grid - 1e-9) * grid
+            if nxt < stop * (1 - 1e-9):
+                aligned.append(nxt)
+        aligned.append(stop)
+        cur = stop
+    return aligned
+
+
+def _on_grid(t: float, interval: float) -> bool:
+    """Whether ``t`` is a whole number of ``interval`` (to round-off)."""
+    return abs(t / interval - round(t / interval)) < 1e-6
+
+
+def _write_grid(stop: float, baseline: Sequence[float], grids: tuple[float, float]) -> float:
+    """The write interval of a leg ending at ``stop``: the baseline one where ``stop`` is a
+    baseline time, else the snapshot one."""
+    early = any(abs(stop - t) <= 1e-6 * grids[1] for t in baseline)
+    return grids[0] if early and grids[0] > 0 else grids[1]
 
 
 def run_case(
@@ -466,7 +506,15 @@ def run_case(
         base_end = baseline[-1] if baseline else 0.0
         dt = float(meta["dt"])  # type: ignore[arg-type]
         courants: list[float] = []
-        for stop in _stops(since[0], warm if correct else 0.0, end_time, baseline):
+        adjustable = meta.get("max_courant") is not None
+        grids = (
+            int(meta.get("baseline_every", 0)) * dt,  # type: ignore[call-overload]
+            int(meta["steps_per_snapshot"]) * dt,  # type: ignore[call-overload]
+        )
+        legs = _stops(
+            since[0], warm if correct else 0.0, end_time, baseline, grids if adjustable else None
+        )
+        for stop in legs:
             # the time the solver restarts from: a decomposed run's own, else the case's
             procs = rundir / "processor0"
             where = procs if tasks > 1 and not cfdem and procs.is_dir() else foam
@@ -475,7 +523,13 @@ def run_case(
                 correct_drive(rundir, latest, log)
             control = foam / "system" / "controlDict"
             _set_end_time(control, stop)
-            if baseline:  # a leg ending on a baseline time writes every baseline_every steps
+            if adjustable:
+                # seconds, counted from this leg's start: the leg's grid, or (a leg aligning
+                # onto it, see _stops) one write at its end
+                grid = _write_grid(stop, baseline, grids)
+                every = grid if _on_grid(latest, grid) else stop - latest
+                _set_entry(control, "writeInterval", repr(every))
+            elif baseline:  # a leg ending on a baseline time writes every baseline_every steps
                 early = any(abs(stop - t) <= 0.5 * dt for t in baseline)
                 _set_write_interval(
                     control,

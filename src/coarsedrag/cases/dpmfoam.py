@@ -130,7 +130,9 @@ def _boundary_list(block: Mapping[str, Any]) -> str:
 def _control_dict(
     case: Case, plan: Plan, cfg: Mapping[str, Any], application: str
 ) -> dict[str, Any]:
-    return {
+    max_co = cfg["solver"].get("max_courant")
+    adjustable = max_co is not None
+    out = {
         "application": application,
         "startFrom": "latestTime",
         "startTime": 0,
@@ -175,6 +177,19 @@ def _control_dict(
             },
         },
     }
+    if adjustable:
+        # OpenFOAM's adjustable step: Courant-limited, never above the plan's step, and the
+        # writes (snapshots, the runner's restarts) land on their exact times
+        out.update(
+            {
+                "writeControl": "adjustableRunTime",
+                "writeInterval": plan.steps_per_snapshot * plan.dt,
+                "adjustTimeStep": True,
+                "maxCo": float(max_co),
+                "maxDeltaT": plan.dt,
+            }
+        )
+    return out
 
 
 DPM_DIV_SCHEMES = {
@@ -435,11 +450,21 @@ def write_case(
         "steps_per_snapshot": plan.steps_per_snapshot,
         "pressure_jump": pressure_jump(case),
         "tsuji_alpha": physics.tsuji_alpha(m.restitution) if collisions else None,
-        "plan": list(plan.reasons),
+        "plan": list(plan.reasons)
+        + (
+            [
+                f"adjustable step: maxCo {cfg['solver']['max_courant']}, never above dt; the "
+                "step count (and the cost model's estimate) is then a lower bound"
+            ]
+            if cfg["solver"].get("max_courant") is not None
+            else []
+        ),
         "material": {k: getattr(m, k) for k in m.__dataclass_fields__},
         "interpolation": cfg["solver"]["interpolation"],
         "warmup_end": plan.warmup_intervals * plan.steps_per_snapshot * plan.dt,
         "drive_correction": bool(cfg["solver"]["drive_correction"]),
+        # null: the fixed step dt; else OpenFOAM adjusts the step (at most dt) to this Courant
+        "max_courant": cfg["solver"].get("max_courant"),
     }
     (d / "coarsedrag.json").write_text(json.dumps(meta, indent=2))
     return d
