@@ -61,12 +61,20 @@ def main() -> int:
         info = json.loads(path.read_text())
         print(f"== {info['case']}: {info['message']}")
         print(
-            "t/tau_p  std/Poisson(grid)  filtered/Poisson (w: ratio)  corr.length  slip/WY  pinned"
+            "t  std/Poisson(grid)  filtered/Poisson (w: ratio)  corr.length  "
+            "structure across/along/extent (noise removed, cells)  slip/WY  pinned"
         )
         for h in info["heterogeneity"]:
             filt = " ".join(f"{f['width']}:{f['ratio']:.2f}" for f in h["filtered"])
+            struct = (
+                "/".join(
+                    f"{h.get(k, float('nan')):.2f}"
+                    for k in ("structure_lateral_cells", "structure_vertical_cells")
+                )
+                + f"/{h.get('structure_extent_cells', float('nan')):.0f}"
+            )
             print(f"{h['time']:.4g} s  {h['phi_std'] / h['phi_std_poisson']:.2f}  {filt}  "
-                  f"{h['correlation_length_cells']:.2f}  {h['slip_over_wen_yu']:.2f}  "
+                  f"{h['correlation_length_cells']:.2f}  {struct}  {h['slip_over_wen_yu']:.2f}  "
                   f"{h['pinned_to_jump']}")  # fmt: skip
         print(f"largest Courant number printed: {info.get('courant_max')}")
         step_cost(res, info["case"])

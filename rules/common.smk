@@ -79,7 +79,7 @@ ANALYSIS = [
 
 CLOSURE = [f"{RES}/closure/{name}" for name in ("correction.csv", "closure.json")]
 # what filter_snapshot depends on: the analysis settings less the `beyond` stage's (changing
-# those must not re-filter every snapshot)
+# those, or any solver setting, must not re-filter every snapshot)
 FILTER_ANALYSIS = {k: v for k, v in config["analysis"].items() if k != "beyond"}
 BEYOND = [
     f"{RES}/beyond/{name}"

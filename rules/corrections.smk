@@ -11,7 +11,6 @@ rule filter_snapshot:
         "../envs/analysis.yaml"
     params:
         analysis=FILTER_ANALYSIS,
-        solver=config["solver"],
     script:
         "../scripts/filter_snapshot.py"
 

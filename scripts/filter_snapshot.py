@@ -6,6 +6,6 @@ from coarsedrag import stages
 
 stages.filter_snapshot(
     Path(snakemake.input[0]),
-    {"analysis": snakemake.params.analysis, "solver": snakemake.params.solver},
+    {"analysis": snakemake.params.analysis},
     Path(snakemake.output[0]),
 )

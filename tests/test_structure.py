@@ -60,3 +60,34 @@ def test_a_profile_pinned_to_the_jump_patch_is_flagged():
     h = structure.heterogeneity(_snap_from_counts(rng.poisson(lam)))
     assert h["pinned_to_jump"] and h["end_layers_z"] < -structure.PINNED_Z
     assert "pinned to the jump patch" in structure.summary_line([h, h])
+
+
+def _smooth(rng, shape, lengths):
+    """A unit-variance Gaussian random field with Gaussian spectra of the given lengths."""
+    k2 = sum(
+        (np.fft.fftfreq(n)[tuple(slice(None) if a == i else None for a in range(3))] * ell) ** 2
+        for i, (n, ell) in enumerate(zip(shape, lengths, strict=True))
+    )
+    f = np.real(np.fft.ifftn(np.fft.fftn(rng.standard_normal(shape)) * np.exp(-2 * k2)))
+    return f / f.std()
+
+
+def test_the_structure_length_takes_the_counting_noise_out():
+    """Counts drawn around a smooth density: with the Poisson variance removed from the zero
+    lag, the lengths are the density's own (the plain correlation length is shortened by
+    the noise share), elongation along gravity shows, and white noise has no structure."""
+    rng = np.random.default_rng(5)
+    shape = (32, 32, 96)
+    lam = 5.0 * np.exp(0.5 * _smooth(rng, shape, (4.0, 4.0, 12.0)))
+    s = _snap_from_counts(rng.poisson(lam))
+    h = structure.heterogeneity(s)
+    scale = s.particle_volume / np.prod(s.spacing)
+    truth = structure.structure_lengths(lam * scale, 0.0)
+    assert h["structure_lateral_cells"] == pytest.approx(truth["lateral"], rel=0.1)
+    assert h["structure_vertical_cells"] == pytest.approx(truth["vertical"], rel=0.1)
+    assert h["structure_vertical_cells"] > 2 * h["structure_lateral_cells"]
+    assert h["correlation_length_cells"] < 0.9 * h["structure_lateral_cells"]
+    assert 3 <= h["structure_extent_cells"] <= 16
+    white = structure.heterogeneity(_snap_from_counts(rng.poisson(5.0, size=shape)))
+    assert np.isnan(white["structure_lateral_cells"])
+    assert "no structure above counting noise" in structure.summary_line([white])

@@ -41,6 +41,36 @@ def correlation_length(phi: np.ndarray) -> float:
     return float(r[:stop].sum() - 0.5)
 
 
+def structure_lengths(phi: np.ndarray, noise_var: float) -> dict[str, float]:
+    """The two-point correlation of phi' with the counting noise taken out [cells].
+
+    Particle counting adds white noise of variance ``noise_var`` (Poisson: <phi>^2 / particles
+    per cell) to the zero lag only, so :func:`correlation_length` sees a structure of ``l``
+    cells as about ``l (1 - noise share)``: with ~5 particles per cell and phi std twice the
+    Poisson value a quarter of the variance is noise. Here r(k) = C(k) / (C(0) - noise_var)
+    for k >= 1: ``lateral`` and ``vertical`` (along z, gravity) are 1/2 + sum of r up to its
+    first zero, ``lateral_extent`` that first zero (the lag at which phi' decorrelates
+    across gravity). NaN where the variance is under 1.2x the noise (nothing to measure)."""
+    f = np.asarray(phi, dtype=float) - float(np.mean(phi))
+    var = float(f.var())
+    nan = {"lateral": float("nan"), "vertical": float("nan"), "lateral_extent": float("nan")}
+    if not var > 1.2 * noise_var:
+        return nan
+    spec = np.fft.rfftn(f)
+    c = np.fft.irfftn(spec * np.conj(spec), s=f.shape, axes=(0, 1, 2)) / f.size
+    signal = var - noise_var
+
+    def integral(r: np.ndarray) -> tuple[float, int]:
+        r = np.r_[1.0, r[1:] / signal]
+        stop = int(np.argmax(r <= 0)) if np.any(r <= 0) else r.size
+        return float(r[:stop].sum() - 0.5), stop
+
+    half = min(f.shape[0], f.shape[1]) // 2 + 1
+    lateral, extent = integral(0.5 * (c[:half, 0, 0] + c[0, :half, 0]))
+    vertical, _ = integral(c[0, 0, : f.shape[2] // 2 + 1])
+    return {"lateral": lateral, "vertical": vertical, "lateral_extent": float(extent)}
+
+
 def heterogeneity(snap: Snapshot, widths: Sequence[int] = (3, 5, 7)) -> dict[str, Any]:
     """The measures of the module docstring for one snapshot (widths that fit the box)."""
     phi = np.asarray(snap.phi, dtype=float)
@@ -54,6 +84,10 @@ def heterogeneity(snap: Snapshot, widths: Sequence[int] = (3, 5, 7)) -> dict[str
         "filtered": [],
         "correlation_length_cells": correlation_length(phi),
     }
+    lengths = structure_lengths(phi, poisson**2)
+    out["structure_lateral_cells"] = lengths["lateral"]
+    out["structure_vertical_cells"] = lengths["vertical"]
+    out["structure_extent_cells"] = lengths["lateral_extent"]
     for w in widths:
         if w > min(snap.shape) or w % 2 == 0:
             continue
@@ -92,7 +126,8 @@ def summary_line(series: Sequence[dict[str, Any]]) -> str:
     text = (
         f" Heterogeneity at the last snapshot: phi std {last['phi_std']:.3g} "
         f"({last['phi_std'] / last['phi_std_poisson']:.1f}x Poisson); filtered {filt}; "
-        f"lateral correlation length {last['correlation_length_cells']:.2g} cells; "
+        f"lateral correlation length {last['correlation_length_cells']:.2g} cells "
+        f"({_structure_text(last)}); "
         f"domain-mean slip {last['slip_over_wen_yu']:.2f}x Wen & Yu at <phi>."
     )
     if pinned_profile(series):
@@ -103,6 +138,16 @@ def summary_line(series: Sequence[dict[str, Any]]) -> str:
             "of the drive (a fixedJump lost on part of the patch?), not a cluster." + text
         )
     return text
+
+
+def _structure_text(h: dict[str, Any]) -> str:
+    lat = h.get("structure_lateral_cells", float("nan"))
+    if lat is None or not np.isfinite(lat):
+        return "no structure above counting noise"
+    return (
+        f"counting noise removed: {lat:.2g} across, {h['structure_vertical_cells']:.2g} along "
+        f"gravity, decorrelated at {h['structure_extent_cells']:.0f} cells across"
+    )
 
 
 def pinned_profile(series: Sequence[dict[str, Any]]) -> bool:
