@@ -2,9 +2,10 @@
 # = 1.06 x 1.06 x 4.2 v_t^2/g, 8 x 8 x 32 cells of 3 d_p, 10,560 particles) with DPMFoam's Hertz
 # contacts instead of MP-PIC's particle stress, 10 tau_p of warm-up and 10 snapshots, so that
 # the DEM-against-MP-PIC trade is measured where clusters exist (`snakemake tradeoff` on it: the
-# backend knob runs its MP-PIC twin). Not run yet: `coarsedrag cost clusters-dem` gives about 3.6
-# wall-hours on 2 ranks with the default c_dem (8e-6, calibrated on the paper's coupled code;
-# DPMFoam measured here 3.5-4.5e-6 per particle per collision step, i.e. roughly 1.6-2 h).
+# backend knob runs its MP-PIC twin). Not run yet: `coarsedrag cost clusters-dem` gives 2.7
+# wall-hours on 2 ranks with the cost model's 1.5 safety factor, 1.8 h without it (DPMFoam's
+# 6.0e-6 CPU-s per particle per collision step from bench/solver_cost.py; ~94 collision steps
+# per fluid step at 50 um).
 scene: clusters-dem
 purpose: demo
 cases:
