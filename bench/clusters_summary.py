@@ -6,7 +6,8 @@ n_p dependence, the Delta_f -> infinity values against the paper's 1 - 3.1 h(phi
     .venv/bin/python bench/clusters_summary.py [results/clusters] [--copy bench/figures]
 
 ``--copy`` also copies the small outputs (summary.json, the check JSON, the analysis CSVs,
-the figures) to that directory, prefixed with the scene name.
+the solver's benchmark files, the closure and beyond outputs, the figures) to that
+directory, prefixed with the scene name.
 """
 
 from __future__ import annotations
@@ -48,6 +49,27 @@ def step_cost(res: Path, case: str) -> None:
         print(f"CPU-s per fluid step ({log.name}): " + ", ".join(parts))
 
 
+def solver_cost(res: Path, case: str) -> list[Path]:
+    """The solver's wall and CPU seconds (Snakemake's benchmark files, every chunk) beside
+    the cost model's prediction with and without its safety factor; returns the files read."""
+    from coarsedrag import config, cost
+
+    files = sorted((res / "benchmarks" / "simulate").glob(f"{case}.chunk*.tsv"))
+    if not files:
+        return []
+    rows = pd.concat([pd.read_csv(f, sep="\t") for f in files], ignore_index=True)
+    wall, cpu = float(rows["s"].sum()), float(rows["cpu_time"].sum())
+    cfg = config.validate(config.load(res.name))
+    est = cost.estimate_case(config.case_by_name(cfg, case), cfg)
+    safety = float(cfg["cost"]["safety"])
+    print(
+        f"solver: {wall:.0f} s wall, {cpu:.0f} CPU-s in {len(files)} chunk(s); cost model "
+        f"{est.wall_hours:.3g} h with its {safety:g} safety factor, "
+        f"{est.wall_hours / safety:.3g} h without ({est.core_hours:.3g} core-h with it)"
+    )
+    return files
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results", type=Path, nargs="?", default=Path("results/clusters"))
@@ -57,6 +79,7 @@ def main() -> int:
     scene = res.name
     summary = json.loads((res / "summary.json").read_text())
     checks = sorted((res / "checks").glob("*.json"))
+    benchmarks: list[Path] = []
     for path in checks:
         info = json.loads(path.read_text())
         print(f"== {info['case']}: {info['message']}")
@@ -78,6 +101,7 @@ def main() -> int:
                   f"{h['pinned_to_jump']}")  # fmt: skip
         print(f"largest Courant number printed: {info.get('courant_max')}")
         step_cost(res, info["case"])
+        benchmarks += solver_cost(res, info["case"])
     corr = pd.read_csv(res / "analysis" / "corrections.csv")
     base = pd.read_csv(res / "analysis" / "baseline.csv")
     for form in ("B", "A"):
@@ -123,7 +147,7 @@ def main() -> int:
         if len(ex):
             print("\n== share of the one-marker scatter a second marker explains (1 - R_2D/R_1D)")
             piv = ex.pivot_table(
-                index=["case", "method", "filter_dp"], columns="marker", values="explained"
+                index=["case", "method", "n_p", "filter_dp"], columns="marker", values="explained"
             )
             print(piv.to_string(float_format=lambda v: f"{v:.1%}"))
         dyn = pd.DataFrame(beyond["dynamic_kappa"]["per_width"])
@@ -139,6 +163,8 @@ def main() -> int:
         shutil.copy(res / "summary.json", out / f"{scene}_summary.json")
         for path in checks:
             shutil.copy(path, out / f"{scene}_{path.name}")
+        for path in benchmarks:
+            shutil.copy(path, out / f"{scene}_benchmark_{path.name}")
         for name in ("corrections", "extrapolation", "kappa", "baseline"):
             shutil.copy(res / "analysis" / f"{name}.csv", out / f"{scene}_{name}.csv")
         for name in ("correction.csv", "closure.json"):

@@ -142,9 +142,9 @@ properties:
             type: array
             minItems: 1
             uniqueItems: true
-            items: {enum: [eulerian, lagrangian]}
-            default: [eulerian, lagrangian]
-            description: "which filtered corrections get the two-marker tables (the Lagrangian one per particle)"
+            items: {enum: [eulerian, lagrangian, parcel]}
+            default: [eulerian, lagrangian, parcel]
+            description: "which filtered corrections get the two-marker tables (the Lagrangian one per particle, parcels of every analysis.parcel_sizes above 1, seeded at every particle)"
           test_extra:
             type: integer
             minimum: 1

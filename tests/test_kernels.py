@@ -243,3 +243,26 @@ def test_lagrangian_matches_an_independent_brute_force(width, model_a):
         np.testing.assert_allclose(
             fast[col], ref[col], rtol=1e-10, atol=1e-10 * ref[col].abs().max(), err_msg=col
         )
+
+
+@pytest.mark.parametrize(("n_p", "width", "name"), [(8, 3, "solver"), (27, 3, "model-A")])
+def test_parcel_samples_repeat_the_compiled_parcel_tables(n_p, width, name):
+    """coarsening.parcels (the samples the two-marker tables bin) gives the compiled path's
+    binned parcel rows, and its centres are inside the box."""
+    conv = CONVENTIONS[name]
+    s = random_snapshot(seed=14, shape=(5, 5, 6), n=700)
+    edges = binning.bin_edges(0.02, 0.64)
+    st_ = coarsening.grid_state(s, conv)
+    fast = coarsening.lagrangian_tables(s, [width], edges, parcel_sizes=(n_p,), state=st_)
+    fast = fast[fast["method"] == "parcel"].sort_values(["form", "phi_lo"]).reset_index(drop=True)
+    samples, centres, nbr = coarsening.parcels(s, width, n_p, state=st_)
+    again, _, _ = coarsening.parcels(s, width, n_p, state=st_, neighbours=nbr)
+    np.testing.assert_array_equal(again.force["z"], samples.force["z"])
+    assert samples.n_p == n_p and len(centres) == s.n_particles
+    assert ((centres >= 0) & (centres < s.lengths)).all()
+    ref = binning.bin_samples(samples, edges, 3.0)
+    ref = ref.sort_values(["form", "phi_lo"]).reset_index(drop=True)
+    for col in binning.SUMS:
+        np.testing.assert_allclose(
+            fast[col], ref[col], rtol=1e-10, atol=1e-10 * ref[col].abs().max(), err_msg=col
+        )

@@ -180,7 +180,7 @@ def test_smoke_scene_end_to_end(tmp_path):
     assert {"m2_lo", "m2_hi", "ratio", "ratio_lo", "ratio_hi", "marker"} <= set(two.columns)
     # both markers, both methods by default, and the whole of it in summary.json too
     assert set(two["marker"]) == {"slip", "phi_variance"}
-    assert set(two["method"]) == {"eulerian", "lagrangian"}
+    assert set(two["method"]) == {"eulerian", "lagrangian", "parcel"}
     assert summary["beyond"]["two_marker"] == info["two_marker"]
     assert "fitted_kappa" in summary["beyond"]["dynamic_kappa"]
     # the closure file: the one-cell Lagrangian rows are the identity, read back through it

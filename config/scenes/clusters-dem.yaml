@@ -1,5 +1,5 @@
 # CFD-DEM where MP-PIC clusters: the `clusters-small` box (50 um at <phi> = 0.1, 24 x 24 x 96 d_p
-# = 1.06 x 1.06 x 4.2 v_t^2/g, 8 x 8 x 32 cells of 3 d_p, 10,560 particles) with DPMFoam's Hertz
+# = 1.06 x 1.06 x 4.2 v_t^2/g, 8 x 8 x 32 cells of 3 d_p, 10,561 particles) with DPMFoam's Hertz
 # contacts instead of MP-PIC's particle stress, 10 tau_p of warm-up and 10 snapshots, so that
 # the DEM-against-MP-PIC trade is measured where clusters exist (`snakemake tradeoff` on it: the
 # backend knob runs its MP-PIC twin). Not run yet: `coarsedrag cost clusters-dem` gives 2.7

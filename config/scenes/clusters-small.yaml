@@ -1,6 +1,6 @@
 # The smallest box in which this project's MP-PIC set-up leaves the homogeneous state: 50 um
 # particles at <phi> = 0.1 in 24 x 24 x 96 d_p (1.06 x 1.06 x 4.2 v_t^2/g; 8 x 8 x 32 cells of
-# 3 d_p; 10,560 particles), the `clusters` scene's particle-phase models and Courant number,
+# 3 d_p; 10,561 particles), the `clusters` scene's particle-phase models and Courant number,
 # 20 tau_p of warm-up and 10 snapshots. One v_t^2/g across limits the structures (they become
 # bands spanning the box) and the widest filter is most of the box: a demonstration of the
 # heterogeneous state and of the analysis on it, not a closure (purpose: demo).

@@ -42,30 +42,54 @@ def _settings(cfg: Mapping[str, Any]) -> dict[str, Any]:
     existed lack it)."""
     got = dict(cfg["analysis"].get("beyond", {}))
     got.setdefault("markers", ["slip", "phi_variance"])
-    got.setdefault("methods", ["eulerian", "lagrangian"])
+    got.setdefault("methods", ["eulerian", "lagrangian", "parcel"])
     got.setdefault("test_extra", 2)
     return got
 
 
 def _markers(
-    snap: snapshot.Snapshot,
     state: coarsening.GridState,
     samples: coarsening.Samples,
-    width: int,
+    where: np.ndarray | None,
+    spacing: np.ndarray,
     v_t: float,
     kinds: Sequence[str],
 ) -> dict[str, dict[str, np.ndarray]]:
-    """The second-marker values of ``samples`` for each marker kind."""
+    """The second-marker values of ``samples`` for each marker kind (``where``: the sample
+    positions of a particle or parcel method, where the phi variance is gathered)."""
     out: dict[str, dict[str, np.ndarray]] = {}
     for kind in kinds:
         if kind == "slip":
             out[kind] = twomarker.slip_marker(samples, v_t)
             continue
-        var = twomarker.phi_variance(state.phi, width)
-        if samples.method == "lagrangian":
+        var = twomarker.phi_variance(state.phi, samples.filter_cells)
+        if where is not None:
             gather = state.convention.gather_phi
-            var = filtering.interpolate(var, snap.x, snap.spacing, gather)  # type: ignore[arg-type]
+            var = filtering.interpolate(var, where, spacing, gather)  # type: ignore[arg-type]
         out[kind] = twomarker.variance_marker(samples, var)
+    return out
+
+
+def _method_samples(
+    snap: snapshot.Snapshot,
+    state: coarsening.GridState,
+    method: str,
+    width: int,
+    parcel_sizes: Sequence[int],
+    neighbours: dict[int, np.ndarray],
+) -> list[tuple[coarsening.Samples, np.ndarray | None]]:
+    """The samples of one method and width with their positions (None on the grid); parcels
+    of every size above one (``neighbours`` caches their indices across widths)."""
+    if method == "eulerian":
+        return [(coarsening.eulerian(snap, width, state=state), None)]
+    if method == "lagrangian":
+        return [(coarsening.lagrangian(snap, width, state=state), snap.x)]
+    out: list[tuple[coarsening.Samples, np.ndarray | None]] = []
+    for n_p in sorted({int(n) for n in parcel_sizes if n > 1}):
+        got, centres, neighbours[n_p] = coarsening.parcels(
+            snap, width, n_p, state=state, neighbours=neighbours.get(n_p)
+        )
+        out.append((got, centres))
     return out
 
 
@@ -79,7 +103,6 @@ def _per_case(
     ana = cfg["analysis"]
     edges = binning.bin_edges(ana["phi_bin_width"], ana["phi_bin_max"])
     widths = [w for w in ana["filter_cells"] if w > 1]
-    builders = {"eulerian": coarsening.eulerian, "lagrangian": coarsening.lagrangian}
     test_extra = int(settings["test_extra"])
     tables: dict[str, list[pd.DataFrame]] = {k: [] for k in settings["markers"]}
     rows = []
@@ -91,17 +114,21 @@ def _per_case(
         h = float(snap.spacing[0])
         cell_dp = h / snap.d_p
         per: dict[str, list[pd.DataFrame]] = {k: [] for k in settings["markers"]}
+        neighbours: dict[int, np.ndarray] = {}
         for w in widths:
             for method in settings["methods"]:
-                samples = builders[method](snap, w, state=state)
-                values = _markers(snap, state, samples, w, case.v_t, settings["markers"])
-                for kind, marker in values.items():
-                    bins = twomarker.MARKERS[kind][0]
-                    per[kind].append(
-                        twomarker.joint_table(
-                            samples, edges, case.v_t, cell_dp, slip_edges=bins, marker=marker
-                        )
+                sizes = ana.get("parcel_sizes", [1])
+                for samples, where in _method_samples(snap, state, method, w, sizes, neighbours):
+                    values = _markers(
+                        state, samples, where, snap.spacing, case.v_t, settings["markers"]
                     )
+                    for kind, marker in values.items():
+                        bins = twomarker.MARKERS[kind][0]
+                        per[kind].append(
+                            twomarker.joint_table(
+                                samples, edges, case.v_t, cell_dp, slip_edges=bins, marker=marker
+                            )
+                        )
             t = w + test_extra
             if t > min(snap.shape):
                 continue

@@ -307,6 +307,62 @@ def lagrangian(
     return Samples("lagrangian", width, 1, phif_i, force, slip, betas)
 
 
+def parcels(
+    snap: Snapshot,
+    width: int,
+    n_p: int,
+    directions: tuple[str, ...] = ("z",),
+    state: GridState | None = None,
+    seeds: NDArray[np.int64] | None = None,
+    neighbours: NDArray[np.int64] | None = None,
+) -> tuple[Samples, FloatArray, NDArray[np.int64]]:
+    """Parcels of ``n_p`` (Eq. 16) as samples, the straightforward path beside
+    :func:`lagrangian_tables` (whose binned parcel rows it repeats; tested): each seed (all
+    particles, or ``seeds``) and its ``n_p - 1`` nearest neighbours (periodic), the mean
+    resolved force and velocity, filtered values gathered at the parcel's centre. Returns the
+    samples, the centres (Q, 3) where a second marker is gathered, and the (Q, n_p)
+    neighbour indices (``neighbours``: those of a previous call with the same seeds, reused
+    across widths)."""
+    from . import kernels
+
+    st = state or grid_state(snap)
+    conv = st.convention
+    vp = snap.particle_volume
+    x, h = snap.x, snap.spacing
+    seeds = np.arange(snap.n_particles) if seeds is None else np.asarray(seeds, dtype=np.int64)
+    nbr = (
+        kernels.NeighbourIndex(x, snap.lengths, n_p).query(x[seeds], ordered=False)
+        if neighbours is None
+        else neighbours
+    )
+    _, ug_f = filtering.favre_filter(1.0 - st.phi, st.u_g, width)
+    phi_f = filtering.box_filter(st.phi, width)
+    force, slip = {}, {}
+    centres: FloatArray | None = None
+    phi_c: FloatArray | None = None
+    slip_vec: FloatArray | None = None
+    for d in directions:
+        a = AXES[d]
+        px, pv, pa = kernels.parcel_means(
+            x, snap.v, resolved_particle_force(snap, st, a), seeds, nbr, (n_p,), snap.lengths
+        )
+        centres, vbar, f = px[0], pv[0], pa[0]
+        if phi_c is None:
+            phi_c = filtering.interpolate(phi_f, centres, h, conv.gather_phi)  # type: ignore[arg-type]
+            ug_c = filtering.interpolate(ug_f, centres, h, conv.gather_u)  # type: ignore[arg-type]
+            slip_vec = ug_c - vbar
+        if conv.pressure_terms:
+            gpf = filtering.box_filter(st.grad_p[..., a], width)
+            f = f + vp * filtering.interpolate(gpf, centres, h, conv.gather_u)  # type: ignore[arg-type]
+        force[d] = f
+        slip[d] = slip_vec[:, a]  # type: ignore[index]
+    assert phi_c is not None and slip_vec is not None and centres is not None
+    betas = model_betas(
+        phi_c, np.linalg.norm(slip_vec, axis=1), snap.d_p, snap.rho_g, snap.mu_g, volume=False
+    )
+    return Samples("parcel", width, n_p, phi_c, force, slip, betas), centres, nbr
+
+
 # ------------------------------------------------------------ paper-scale fast path
 
 

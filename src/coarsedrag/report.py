@@ -210,7 +210,7 @@ def _beyond_section(path: Path, summary: Mapping[str, Any]) -> list[str]:
         if "marker" not in ex:
             ex["marker"] = "slip"
         piv = ex.pivot_table(
-            index=["case", "method", "filter_dp"], columns="marker", values="explained"
+            index=["case", "method", "n_p", "filter_dp"], columns="marker", values="explained"
         )
         out.append(piv.to_html(float_format=lambda v: f"{v:.1%}"))
     png = path.parent / "two_marker.png"
