@@ -76,5 +76,9 @@ rule beyond:
         f"{RES}/benchmarks/beyond.tsv"
     conda:
         "../envs/analysis.yaml"
+    params:
+        # what beyond.run reads of the config: a change reruns it (and the analysis after it)
+        analysis=config["analysis"],
+        domain=config["domain"],
     script:
         "../scripts/beyond.py"

@@ -245,7 +245,8 @@ def test_legs_of_the_adjustable_step_start_on_their_write_grid():
     assert runner._stops(0, 10, 12, [3, 6, 9]) == [9, 10, 12]  # the fixed step: unchanged
     assert runner._stops(0, 10, 12, [3, 6, 9], (3, 2)) == [9, 10, 12]
     assert runner._stops(2, 10, 12, [3, 6, 9], (3, 2)) == [3, 9, 10, 12]
-    assert runner._stops(0, 0, 11, [3, 6, 9], (3, 2)) == [9, 10, 11]
+    assert runner._stops(0, 0, 11, [3, 6, 9], (3, 2)) == [9, 10, 11]  # 10 -> 11: one write
+    assert runner._stops(0, 0, 15, [3, 6, 9], (3, 2)) == [9, 10, 14, 15]  # the end off the grid
     assert runner._stops(12, 10, 12, [3, 6, 9], (3, 2)) == []
 
 
@@ -285,3 +286,20 @@ def test_the_adjustable_step_writes_every_planned_time_exactly(tmp_path):
     assert done["courant_max"] == pytest.approx(max(courant))
     snap = openfoam.read_snapshot(run, p.snapshot_times[-1])
     assert snap.n_particles == case.n_particles and np.isfinite(snap.u_g).all()
+
+
+def test_a_setting_added_later_with_a_null_default_does_not_block_a_resume(tmp_path):
+    """A run directory written before solver.max_courant existed resumes against a template
+    that carries it as null; a real difference is refused, naming the key."""
+    import io
+
+    template, rundir = tmp_path / "template", tmp_path / "run"
+    template.mkdir()
+    (rundir / "CFD").mkdir(parents=True)  # mesh=False: the cfdem layout
+    meta = {"case": "d75_phi0.100", "dt": 1e-4}
+    (rundir / "coarsedrag.json").write_text(json.dumps(meta))
+    (template / "coarsedrag.json").write_text(json.dumps({**meta, "max_courant": None}))
+    assert runner.prepare(template, rundir, io.StringIO(), mesh=False)["max_courant"] is None
+    (template / "coarsedrag.json").write_text(json.dumps({**meta, "max_courant": 0.5}))
+    with pytest.raises(runner.SolverError, match=r"differing: max_courant"):
+        runner.prepare(template, rundir, io.StringIO(), mesh=False)

@@ -83,11 +83,17 @@ def test_the_structure_length_takes_the_counting_noise_out():
     h = structure.heterogeneity(s)
     scale = s.particle_volume / np.prod(s.spacing)
     truth = structure.structure_lengths(lam * scale, 0.0)
+    # the field's correlation is close to exp(-(pi r / 2 l)^2): integral scale l / sqrt(pi)
+    assert truth["lateral"] == pytest.approx(4.0 / np.sqrt(np.pi), rel=0.1)
+    assert truth["vertical"] == pytest.approx(12.0 / np.sqrt(np.pi), rel=0.1)
     assert h["structure_lateral_cells"] == pytest.approx(truth["lateral"], rel=0.1)
     assert h["structure_vertical_cells"] == pytest.approx(truth["vertical"], rel=0.1)
     assert h["structure_vertical_cells"] > 2 * h["structure_lateral_cells"]
     assert h["correlation_length_cells"] < 0.9 * h["structure_lateral_cells"]
     assert 3 <= h["structure_extent_cells"] <= 16
+    # a structure wider than half the box: no decorrelation lag, said so
+    wide = structure.structure_lengths(np.exp(0.5 * _smooth(rng, (12, 12, 24), (9, 9, 9))), 0.0)
+    assert np.isnan(wide["lateral_extent"]) and wide["lateral"] > 1.5
     white = structure.heterogeneity(_snap_from_counts(rng.poisson(5.0, size=shape)))
     assert np.isnan(white["structure_lateral_cells"])
     assert "no structure above counting noise" in structure.summary_line([white])

@@ -137,3 +137,50 @@ def test_a_phi_variance_marker_collapses_and_explains():
     assert some[some["form"] == "B"]["explained"].iloc[0] > 0.8
     with pytest.raises(ValueError, match="phi-variance values"):
         twomarker.variance_marker(s, var[:-1])
+
+
+@pytest.mark.parametrize("seed_fraction", [1.0, 0.5])
+def test_the_beyond_tables_collapse_to_the_analysis_tables(tmp_path, seed_fraction):
+    """On a snapshot file, the `beyond` stage's two-marker tables (every marker, Eulerian,
+    Lagrangian, parcels) summed over the marker's bins are the tables the analysis itself
+    bins (stages.filter_snapshot): same convention, slip floor and parcel seeds."""
+    from coarsedrag import beyond, config, snapshot, stages
+
+    from .conftest import random_snapshot
+
+    cfg = config.load("smoke")
+    cfg["analysis"]["parcel_seed_fraction"] = seed_fraction
+    cfg["analysis"]["filter_cells"] = [1, 3]
+    cfg["analysis"]["parcel_sizes"] = [1, 8]
+    cfg = config.validate(cfg)
+    case = config.cases(cfg)[0]
+    s = random_snapshot(seed=21, shape=(5, 5, 6), n=600, d_p=case.d_p)
+    path = snapshot.write(tmp_path / "001.h5", s)
+    one = stages.filter_snapshot(path, cfg, tmp_path / "001.parquet")
+    settings = beyond._settings(cfg)
+    tables, _ = beyond._per_case([path], case, cfg, settings)
+    assert set(tables) == {"slip", "phi_variance"}
+    for kind, got in tables.items():
+        back = twomarker.collapse(twomarker.combine(got))
+        assert set(back["method"]) == {"eulerian", "lagrangian", "parcel"}
+        ref = binning.combine([one]).merge(back[binning.KEYS], on=binning.KEYS)
+        back = back.sort_values(binning.KEYS).reset_index(drop=True)
+        ref = ref.sort_values(binning.KEYS).reset_index(drop=True)
+        assert len(ref) == len(back) > 0
+        for col in binning.SUMS:
+            np.testing.assert_allclose(
+                back[col],
+                ref[col],
+                rtol=1e-9,
+                atol=1e-9 * ref[col].abs().max(),
+                err_msg=(kind, col),
+            )
+
+
+def test_the_phi_variance_of_a_random_suspension_is_its_counting_noise_floor():
+    """Poisson counts: <phi'^2> in a 3-cell box averages to phi V_p / V_cell (1 - 1/27)."""
+    rng = np.random.default_rng(6)
+    vp, vc = 1.0, 19.0
+    phi = rng.poisson(5.0, size=(30, 30, 30)) * vp / vc
+    got = twomarker.phi_variance(phi, 3).mean()
+    assert got == pytest.approx(twomarker.noise_floor(phi.mean(), vp, vc, 3), rel=0.03)

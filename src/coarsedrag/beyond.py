@@ -77,9 +77,11 @@ def _method_samples(
     width: int,
     parcel_sizes: Sequence[int],
     neighbours: dict[int, np.ndarray],
+    seeds: np.ndarray | None = None,
 ) -> list[tuple[coarsening.Samples, np.ndarray | None]]:
     """The samples of one method and width with their positions (None on the grid); parcels
-    of every size above one (``neighbours`` caches their indices across widths)."""
+    of every size above one, seeded at ``seeds`` (None: every particle; ``neighbours``
+    caches their indices across widths)."""
     if method == "eulerian":
         return [(coarsening.eulerian(snap, width, state=state), None)]
     if method == "lagrangian":
@@ -87,7 +89,7 @@ def _method_samples(
     out: list[tuple[coarsening.Samples, np.ndarray | None]] = []
     for n_p in sorted({int(n) for n in parcel_sizes if n > 1}):
         got, centres, neighbours[n_p] = coarsening.parcels(
-            snap, width, n_p, state=state, neighbours=neighbours.get(n_p)
+            snap, width, n_p, state=state, seeds=seeds, neighbours=neighbours.get(n_p)
         )
         out.append((got, centres))
     return out
@@ -110,7 +112,12 @@ def _per_case(
         if progress:
             progress(f"{case.name}: snapshot {n + 1}/{len(paths)} ({Path(path).name})")
         snap = snapshot.read(path)
-        state = coarsening.grid_state(snap)
+        # the analysis's own convention, slip floor and parcel seeds: summed over the marker's
+        # bins these tables are the analysis's one-marker tables
+        state = coarsening.grid_state(snap, stages.convention(cfg, snap))
+        seeds = coarsening.parcel_seeds(
+            snap.n_particles, ana.get("parcel_seed_fraction", 1.0), ana.get("parcel_seed", 0)
+        )
         h = float(snap.spacing[0])
         cell_dp = h / snap.d_p
         per: dict[str, list[pd.DataFrame]] = {k: [] for k in settings["markers"]}
@@ -118,7 +125,8 @@ def _per_case(
         for w in widths:
             for method in settings["methods"]:
                 sizes = ana.get("parcel_sizes", [1])
-                for samples, where in _method_samples(snap, state, method, w, sizes, neighbours):
+                got = _method_samples(snap, state, method, w, sizes, neighbours, seeds)
+                for samples, where in got:
                     values = _markers(
                         state, samples, where, snap.spacing, case.v_t, settings["markers"]
                     )
@@ -126,7 +134,13 @@ def _per_case(
                         bins = twomarker.MARKERS[kind][0]
                         per[kind].append(
                             twomarker.joint_table(
-                                samples, edges, case.v_t, cell_dp, slip_edges=bins, marker=marker
+                                samples,
+                                edges,
+                                case.v_t,
+                                cell_dp,
+                                slip_edges=bins,
+                                min_slip=ana["min_slip"],
+                                marker=marker,
                             )
                         )
             t = w + test_extra

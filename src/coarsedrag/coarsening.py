@@ -307,6 +307,15 @@ def lagrangian(
     return Samples("lagrangian", width, 1, phif_i, force, slip, betas)
 
 
+def parcel_seeds(n: int, fraction: float = 1.0, seed: int = 0) -> NDArray[np.int64]:
+    """The particles that seed a parcel: all ``n``, or a random ``fraction`` of them (sorted;
+    the same for the same ``seed``)."""
+    if fraction >= 1.0:
+        return np.arange(n)
+    rng = np.random.default_rng(seed)
+    return np.sort(rng.choice(n, size=max(1, int(round(fraction * n))), replace=False))
+
+
 def parcels(
     snap: Snapshot,
     width: int,
@@ -457,14 +466,7 @@ def lagrangian_tables(
     del xs, vs
     sizes = tuple(sorted(set(parcel_sizes)))
     if sizes:
-        n = snap.n_particles
-        if seed_fraction < 1.0:
-            rng = np.random.default_rng(seed)
-            seeds = np.sort(
-                rng.choice(n, size=max(1, int(round(seed_fraction * n))), replace=False)
-            )
-        else:
-            seeds = np.arange(n)
+        seeds = parcel_seeds(snap.n_particles, seed_fraction, seed)
         index = kernels.NeighbourIndex(snap.x, lengths, max(sizes))
         seeds = seeds[np.argsort(rank[seeds], kind="stable")]  # grid order: cache-friendly
         for lo in range(0, len(seeds), chunk):

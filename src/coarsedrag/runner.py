@@ -149,10 +149,14 @@ def prepare(template: Path, rundir: Path, log: TextIO, mesh: bool = True) -> dic
     meta = json.loads((template / "coarsedrag.json").read_text())
     if rundir.exists():
         old = json.loads((rundir / "coarsedrag.json").read_text())
-        if old != meta:
+        # a key one side lacks counts as null: a setting added later with a null default
+        # (solver.max_courant) does not make an older run directory a different set-up
+        differ = sorted(k for k in old.keys() | meta.keys() if old.get(k) != meta.get(k))
+        if differ:
             raise SolverError(
-                f"{rundir} holds a run of a different case set-up than {template}; "
-                "refusing to overwrite it. Move it away (or delete it) to start afresh."
+                f"{rundir} holds a run of a different case set-up than {template} (differing: "
+                f"{', '.join(differ)}); refusing to overwrite it. Move it away (or delete it) "
+                "to start afresh."
             )
         if mesh:
             drop_incomplete_times(rundir, log)
@@ -438,7 +442,8 @@ def _stops(
     With ``grids`` (the baseline and the snapshot interval in seconds, for the adjustable
     step: OpenFOAM's adjustableRunTime counts write times from the time a run starts at),
     also wherever a leg would start off its write grid: at the next time on that grid, so
-    that the leg there writes once, at its end, and the next starts on the grid."""
+    that the leg there writes once, at its end, and the next starts on the grid; and before
+    an end off the grid, at its last grid time (the leg from there writes once, at the end)."""
     if latest >= end_time * (1 - 1e-9):
         return []
     reached = [t for t in baseline if t <= end_time * (1 + 1e-9)]
@@ -457,6 +462,11 @@ def _stops(
             nxt = math.ceil(cur / grid - 1e-9) * grid
             if nxt < stop * (1 - 1e-9):
                 aligned.append(nxt)
+                cur = nxt
+        if not _on_grid(stop, grid):  # an end off the grid: its last grid time first
+            before = math.floor(stop / grid + 1e-9) * grid
+            if cur * (1 + 1e-9) < before < stop * (1 - 1e-9):
+                aligned.append(before)
         aligned.append(stop)
         cur = stop
     return aligned
@@ -508,8 +518,12 @@ def run_case(
         courants: list[float] = []
         adjustable = meta.get("max_courant") is not None
         grids = (
-            int(meta.get("baseline_every", 0)) * dt,  # type: ignore[call-overload]
-            int(meta["steps_per_snapshot"]) * dt,  # type: ignore[call-overload]
+            (
+                int(meta.get("baseline_every", 0)) * dt,  # type: ignore[call-overload]
+                int(meta["steps_per_snapshot"]) * dt,  # type: ignore[call-overload]
+            )
+            if adjustable
+            else (0.0, 0.0)  # unused (cfdem's metadata has no steps_per_snapshot)
         )
         legs = _stops(
             since[0], warm if correct else 0.0, end_time, baseline, grids if adjustable else None
@@ -527,7 +541,8 @@ def run_case(
                 # seconds, counted from this leg's start: the leg's grid, or (a leg aligning
                 # onto it, see _stops) one write at its end
                 grid = _write_grid(stop, baseline, grids)
-                every = grid if _on_grid(latest, grid) else stop - latest
+                on = _on_grid(latest, grid) and _on_grid(stop, grid)
+                every = grid if on else stop - latest
                 _set_entry(control, "writeInterval", repr(every))
             elif baseline:  # a leg ending on a baseline time writes every baseline_every steps
                 early = any(abs(stop - t) <= 0.5 * dt for t in baseline)

@@ -50,7 +50,8 @@ def structure_lengths(phi: np.ndarray, noise_var: float) -> dict[str, float]:
     Poisson value a quarter of the variance is noise. Here r(k) = C(k) / (C(0) - noise_var)
     for k >= 1: ``lateral`` and ``vertical`` (along z, gravity) are 1/2 + sum of r up to its
     first zero, ``lateral_extent`` that first zero (the lag at which phi' decorrelates
-    across gravity). NaN where the variance is under 1.2x the noise (nothing to measure)."""
+    across gravity; NaN where it does not within half the box: box-limited, the sums then
+    run to half the box). All NaN where the variance is under 1.2x the noise."""
     f = np.asarray(phi, dtype=float) - float(np.mean(phi))
     var = float(f.var())
     nan = {"lateral": float("nan"), "vertical": float("nan"), "lateral_extent": float("nan")}
@@ -60,15 +61,17 @@ def structure_lengths(phi: np.ndarray, noise_var: float) -> dict[str, float]:
     c = np.fft.irfftn(spec * np.conj(spec), s=f.shape, axes=(0, 1, 2)) / f.size
     signal = var - noise_var
 
-    def integral(r: np.ndarray) -> tuple[float, int]:
+    def integral(r: np.ndarray) -> tuple[float, float]:
         r = np.r_[1.0, r[1:] / signal]
-        stop = int(np.argmax(r <= 0)) if np.any(r <= 0) else r.size
-        return float(r[:stop].sum() - 0.5), stop
+        if not np.any(r <= 0):  # not decorrelated within half the box: box-limited
+            return float(r.sum() - 0.5), float("nan")
+        stop = int(np.argmax(r <= 0))
+        return float(r[:stop].sum() - 0.5), float(stop)
 
     half = min(f.shape[0], f.shape[1]) // 2 + 1
     lateral, extent = integral(0.5 * (c[:half, 0, 0] + c[0, :half, 0]))
     vertical, _ = integral(c[0, 0, : f.shape[2] // 2 + 1])
-    return {"lateral": lateral, "vertical": vertical, "lateral_extent": float(extent)}
+    return {"lateral": lateral, "vertical": vertical, "lateral_extent": extent}
 
 
 def heterogeneity(snap: Snapshot, widths: Sequence[int] = (3, 5, 7)) -> dict[str, Any]:
@@ -144,9 +147,15 @@ def _structure_text(h: dict[str, Any]) -> str:
     lat = h.get("structure_lateral_cells", float("nan"))
     if lat is None or not np.isfinite(lat):
         return "no structure above counting noise"
+    extent = h.get("structure_extent_cells")
+    where = (
+        f"decorrelated at {extent:.0f} cells across"
+        if extent is not None and np.isfinite(extent)
+        else "not decorrelated within half the box across: box-limited"
+    )
     return (
         f"counting noise removed: {lat:.2g} across, {h['structure_vertical_cells']:.2g} along "
-        f"gravity, decorrelated at {h['structure_extent_cells']:.0f} cells across"
+        f"gravity, {where}"
     )
 
 

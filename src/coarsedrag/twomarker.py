@@ -25,8 +25,10 @@ from .coarsening import Samples
 
 #: the default slip bins, in units of v_t (Stokes, tau_p g)
 SLIP_EDGES = np.array([0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, np.inf])
-#: the default bins of the filtered phi variance (dimensionless; Poisson noise of ~5
-#: particles per cell at <phi> = 0.1 is ~2e-3 at the grid, ~1e-4 at 3 cells)
+#: the default bins of the filtered phi variance (dimensionless). Counting noise alone gives
+#: it a floor: white noise of grid variance s2 = phi_f V_p / V_cell (Poisson) leaves
+#: s2 (1 - 1/w^3) inside a box of w cells, ~1.9e-3 at phi_f = 0.1 with 3 d_p cells, w = 3;
+#: the marker is the authors' raw one, floor included (see ``noise_floor``)
 PHI_VARIANCE_EDGES = np.array([0.0, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, np.inf])
 #: the second markers, their default bins and what they are
 MARKERS: dict[str, tuple[np.ndarray, str]] = {
@@ -41,6 +43,12 @@ def phi_variance(phi: np.ndarray, width: int) -> np.ndarray:
     from .filtering import box_filter
 
     return np.maximum(box_filter(phi * phi, width) - box_filter(phi, width) ** 2, 0.0)
+
+
+def noise_floor(phi_f: np.ndarray, particle_volume: float, cell_volume: float, width: int):
+    """The filtered phi variance of a random (Poisson) suspension at ``phi_f``: counting noise
+    of grid variance phi_f V_p / V_cell, of which a box of ``width`` cells keeps 1 - 1/w^3."""
+    return np.asarray(phi_f) * particle_volume / cell_volume * (1.0 - 1.0 / width**3)
 
 
 def variance_marker(samples: Samples, values: np.ndarray) -> dict[str, np.ndarray]:
