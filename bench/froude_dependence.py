@@ -79,6 +79,12 @@ def main() -> int:
             cols = ["filter_dp", "test_cells", "K_dynamic_mean", "K_dynamic_sd", "K_true_mean",
                     "K_true_sd", "snapshots"]  # fmt: skip
             print(dyn[cols].to_string(index=False, float_format=lambda v: f"{v:.3g}"))
+            for _, r in dyn.iterrows():
+                bins = r.get("K_by_phi")
+                if isinstance(bins, list) and bins:
+                    print(f"  K per phi^ bin at {r['filter_dp']:g} d_p: " + ", ".join(
+                        f"{b['phi_lo']:g}-{b['phi_hi']:g}: {b['K']:.3g} ({b['weight']:.0%})"
+                        for b in bins))  # fmt: skip
         per_scene.append((fr, fit, dyn))
     if len(per_scene) < 2:
         print(

@@ -84,3 +84,28 @@ def test_igci_levels_widen_the_test_level():
     f_d, f_t, wide = dynamic.igci_levels(9 * 75e-6, 15 * 75e-6, 0.2184, 9.81)
     assert wide == pytest.approx(np.hypot(9, 15) * 75e-6)
     assert 0 < f_d < f_t < 1
+
+
+def test_the_per_bin_k_pools_to_the_domain_k():
+    """beyond's K per phi^ bin: sum L M / sum M M over the snapshots, weights summing to 1;
+    the weighted mean of the bins' K is the pooled domain K (every cell in a bin)."""
+    import pandas as pd
+
+    from coarsedrag import beyond
+
+    rng = np.random.default_rng(7)
+    nb = len(beyond.K_PHI_EDGES) - 1
+    rows = pd.DataFrame(
+        {
+            **{f"LM_{i}": rng.uniform(0, 2, 4) for i in range(nb)},
+            **{f"MM_{i}": rng.uniform(0.1, 1, 4) for i in range(nb)},
+        }
+    )
+    got = beyond._k_by_phi(rows)
+    assert len(got) == nb and sum(b["weight"] for b in got) == pytest.approx(1.0)
+    pooled = sum(rows[f"LM_{i}"].sum() for i in range(nb)) / sum(
+        rows[f"MM_{i}"].sum() for i in range(nb)
+    )
+    assert sum(b["weight"] * b["K"] for b in got) == pytest.approx(pooled, rel=1e-12)
+    rows["MM_0"] = 0.0  # an empty bin is left out
+    assert [b["phi_lo"] for b in beyond._k_by_phi(rows)][0] == beyond.K_PHI_EDGES[1]

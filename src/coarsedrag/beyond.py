@@ -6,7 +6,8 @@ the dimensionless filtered slip |w~_z|/v_t or the filtered phi variance
 ``run`` writes to ``results/<scene>/beyond/``: ``two_marker.csv`` (the 2-D bins with the
 project's intervals, a ``marker`` column naming the second marker), ``two_marker.png`` (per
 marker: heat map and curves at a fixed marker bin, per width, the primary method),
-``dynamic_kappa.csv`` (K_dynamic and K_true per snapshot and width) and ``beyond.json`` (the
+``dynamic_kappa.csv`` (K_dynamic and K_true per snapshot and width, with the sums L M and
+M M per phi^ bin of ``K_PHI_EDGES``) and ``beyond.json`` (the
 share of the one-marker scatter each marker explains per method and width, K per width as
 mean and snapshot spread, what each number means). The analysis stage copies
 ``beyond.json`` into ``summary.json`` (key ``beyond``) beside the kappa it fitted.
@@ -35,6 +36,8 @@ from . import (
 )
 
 FILES = ("beyond.json", "two_marker.csv", "two_marker.png", "dynamic_kappa.csv")
+#: the phi^ bins of the dynamic K per bin
+K_PHI_EDGES = np.array([0.0, 0.05, 0.1, 0.15, 0.2, 0.3, 0.45, 0.64])
 
 
 def _settings(cfg: Mapping[str, Any]) -> dict[str, Any]:
@@ -149,6 +152,7 @@ def _per_case(
             f_d, f_t, _ = dynamic.igci_levels(w * h, t * h, case.v_t, case.material.gravity)
             phi_bar, ug, us = dynamic.level_fields(state.phi, state.u_g, state.u_s, w)
             dyn = dynamic.germano(phi_bar, ug, us, t, f_d, f_t, phi_max=ana["phi_max"])
+            k_bin, mm_bin = dynamic.binned_k(dyn, K_PHI_EDGES)
             rows.append(
                 {
                     "case": case.name,
@@ -163,6 +167,12 @@ def _per_case(
                     "K_true": dynamic.true_k(
                         state.phi, state.u_g, state.u_s, w, f_d, phi_max=ana["phi_max"]
                     ),
+                    # per phi^ bin: sum L M and sum M M (additive over snapshots)
+                    **{
+                        f"LM_{i}": float(k * m) if m > 0 else 0.0
+                        for i, (k, m) in enumerate(zip(k_bin, mm_bin, strict=True))
+                    },  # fmt: skip
+                    **{f"MM_{i}": float(m) for i, m in enumerate(mm_bin)},
                 }
             )
         for kind, got in per.items():
@@ -224,6 +234,7 @@ def run(
                     "K_true_mean": float(g["K_true"].mean()),
                     "K_true_sd": float(g["K_true"].std(ddof=1)) if len(g) > 1 else None,
                     "snapshots": int(len(g)),
+                    "K_by_phi": _k_by_phi(g),
                 }
             )
     out = {
@@ -256,6 +267,25 @@ def run(
         },
     }
     atomic.write_json(outdir / "beyond.json", out)
+    return out
+
+
+def _k_by_phi(rows: pd.DataFrame) -> list[dict[str, float]]:
+    """The dynamic K per phi^ bin over the snapshots of ``rows``: sum L M / sum M M, with the
+    bin's share of the domain's sum M M (bins without weight left out)."""
+    total = sum(float(rows[f"MM_{i}"].sum()) for i in range(len(K_PHI_EDGES) - 1))
+    out = []
+    for i in range(len(K_PHI_EDGES) - 1):
+        mm = float(rows[f"MM_{i}"].sum())
+        if mm > 0:
+            out.append(
+                {
+                    "phi_lo": float(K_PHI_EDGES[i]),
+                    "phi_hi": float(K_PHI_EDGES[i + 1]),
+                    "K": float(rows[f"LM_{i}"].sum()) / mm,
+                    "weight": mm / total,
+                }
+            )
     return out
 
 

@@ -226,7 +226,21 @@ def _beyond_section(path: Path, summary: Mapping[str, Any]) -> list[str]:
     out.append(f"<p>{html.escape(str(dyn.get('what', '')))}</p>")
     rows = dyn.get("per_width", [])
     if rows:
-        out.append(pd.DataFrame(rows).to_html(index=False, float_format=lambda v: f"{v:.3g}"))
+        frame = pd.DataFrame(rows)
+        table = frame.drop(columns=["K_by_phi"], errors="ignore")
+        out.append(table.to_html(index=False, float_format=lambda v: f"{v:.3g}"))
+        by_phi = [
+            {"case": r["case"], "filter_dp": r["filter_dp"],
+             "phi": f"{b['phi_lo']:g}-{b['phi_hi']:g}", "K": b["K"]}
+            for r in rows
+            for b in r.get("K_by_phi", [])
+        ]  # fmt: skip
+        if by_phi:
+            piv = pd.DataFrame(by_phi).pivot_table(
+                index=["case", "filter_dp"], columns="phi", values="K"
+            )
+            out.append("<p>dynamic K per test-filtered phi bin (sum L M / sum M M):</p>")
+            out.append(piv.to_html(float_format=lambda v: f"{v:.3g}"))
     fitted = dyn.get("fitted_kappa", [])
     if fitted:
         cols = ["group", "Fr_p", "baseline_divided", "kappa", "kappa_lo", "kappa_hi"]
