@@ -214,8 +214,8 @@ def run(
     ex = pd.concat(ex_all, ignore_index=True) if ex_all else pd.DataFrame()
     dyn = pd.DataFrame(dyn_rows)
     outdir.mkdir(parents=True, exist_ok=True)
-    with atomic.output(outdir / "two_marker.csv") as tmp:
-        corr.to_csv(tmp, index=False)
+    with atomic.output(outdir / "two_marker.csv") as tmp:  # the bins that hold samples
+        (corr[corr["n_used"] > 0] if len(corr) else corr).to_csv(tmp, index=False)
     with atomic.output(outdir / "dynamic_kappa.csv") as tmp:
         dyn.to_csv(tmp, index=False)
     _figure(corr, form, cfg, settings, outdir / "two_marker.png")
