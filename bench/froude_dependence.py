@@ -74,7 +74,10 @@ def main() -> int:
             if fit
             else "none (no reliable Delta_f -> infinity bins)"
         )
-        print(f"\n== {res.name}: Fr_p = {fr:.1f}; fitted kappa {kap}; paper {paper:.2f}{note}")
+        print(
+            f"\n== {res.name}: Fr_p = {fr:.1f}, box {box_lengths(res.name):.2f} v_t^2/g across; "
+            f"fitted kappa {kap}; paper {paper:.2f}{note}"
+        )
         if len(dyn):
             cols = ["filter_dp", "test_cells", "K_dynamic_mean", "K_dynamic_sd", "K_true_mean",
                     "K_true_sd", "snapshots"]  # fmt: skip
@@ -85,33 +88,68 @@ def main() -> int:
                     print(f"  K per phi^ bin at {r['filter_dp']:g} d_p: " + ", ".join(
                         f"{b['phi_lo']:g}-{b['phi_hi']:g}: {b['K']:.3g} ({b['weight']:.0%})"
                         for b in bins))  # fmt: skip
-        per_scene.append((fr, fit, dyn))
+        per_scene.append((fr, fit, dyn, box_lengths(res.name)))
     if len(per_scene) < 2:
         print(
-            "\nOne Froude number only: whether the dynamic K follows the Froude dependence "
+            "\nOne scene only: whether the dynamic K follows the Froude dependence "
             "cannot be answered yet."
         )
         return 0
-    per_scene.sort(key=lambda item: item[0])
-    (fr_lo, fit_lo, dyn_lo), (fr_hi, fit_hi, dyn_hi) = per_scene[0], per_scene[-1]
-    if fr_hi < 1.01 * fr_lo:
-        print(
-            f"\nThe scenes share one Froude number ({fr_lo:.1f}): nothing to compare across Fr_p."
-        )
-        return 0
-    print(f"\n== from Fr_p {fr_lo:.1f} to {fr_hi:.1f}")
-    if fit_lo and fit_hi:
-        print(f"fitted kappa ratio {float(fit_hi['kappa']) / float(fit_lo['kappa']):.3f}")
-    p_lo, p_hi = paper_kappa(fr_lo)[0], paper_kappa(fr_hi)[0]
-    print(f"paper kappa ratio {p_hi / p_lo:.3f}")
-    both = dyn_lo.merge(dyn_hi, on="filter_dp", suffixes=("_lo", "_hi"))
+    # every pair: a change of Fr_p in the same box (in v_t^2/g) is the paper's question; a
+    # change of box at one Fr_p is the control that says how much of a K ratio is the box's
+    for i, (fr_a, fit_a, dyn_a, box_a) in enumerate(per_scene):
+        for fr_b, fit_b, dyn_b, box_b in per_scene[i + 1 :]:
+            compare_pair((fr_a, fit_a, dyn_a, box_a), (fr_b, fit_b, dyn_b, box_b))
+    return 0
+
+
+def box_lengths(scene: str) -> float:
+    """The scene's box across in v_t^2/g (the Wen & Yu v_t of its first case)."""
+    from coarsedrag import config, physics
+
+    cfg = config.validate(config.load(scene))
+    case = config.cases(cfg)[0]
+    v_t = physics.wen_yu_terminal_velocity(case.d_p, 0.0, case.material)
+    return float(min(case.lengths[:2]) / (v_t**2 / case.material.gravity))
+
+
+def compare_pair(a: tuple, b: tuple) -> None:
+    if b[0] < a[0]:
+        a, b = b, a
+    (fr_a, fit_a, dyn_a, box_a), (fr_b, fit_b, dyn_b, box_b) = a, b
+    name_a, name_b = dyn_a["scene"].iloc[0], dyn_b["scene"].iloc[0]
+    same_fr = fr_b < 1.01 * fr_a
+    same_box = abs(box_b - box_a) < 0.05 * box_a
+    what = (
+        "same Fr_p, different box: the box's effect alone (a control)"
+        if same_fr and not same_box
+        else "same Fr_p and box: a repeat"
+        if same_fr
+        else "Fr_p changes in the same box: the paper's question"
+        if same_box
+        else "Fr_p AND the box (in v_t^2/g) change: the ratios mix the two"
+    )
+    print(
+        f"\n== {name_a} (Fr_p {fr_a:.1f}, {box_a:.2f} L across) -> {name_b} "
+        f"(Fr_p {fr_b:.1f}, {box_b:.2f} L across): {what}"
+    )
+    if fit_a and fit_b:
+        print(f"fitted kappa ratio {float(fit_b['kappa']) / float(fit_a['kappa']):.3f}")
+    else:
+        print("fitted kappa ratio: n/a (a scene has no fitted kappa)")
+    if not same_fr:
+        p_a, p_b = paper_kappa(fr_a)[0], paper_kappa(fr_b)[0]
+        print(f"paper kappa ratio {p_b / p_a:.3f}")
+    key = {"filter_dp": lambda f: f["filter_dp"].round(6)}  # 8.999999999999998 is 9
+    both = dyn_a.assign(**key).merge(dyn_b.assign(**key), on="filter_dp", suffixes=("_a", "_b"))
     for _, r in both.iterrows():
         print(
             f"Delta_f = {r['filter_dp']:g} d_p: K_dynamic ratio "
-            f"{r['K_dynamic_mean_hi'] / r['K_dynamic_mean_lo']:.3f}, K_true ratio "
-            f"{r['K_true_mean_hi'] / r['K_true_mean_lo']:.3f}"
+            f"{r['K_dynamic_mean_b'] / r['K_dynamic_mean_a']:.3f}, K_true ratio "
+            f"{r['K_true_mean_b'] / r['K_true_mean_a']:.3f}, K_dynamic / K_true "
+            f"{r['K_dynamic_mean_a'] / r['K_true_mean_a']:.3f} -> "
+            f"{r['K_dynamic_mean_b'] / r['K_true_mean_b']:.3f}"
         )
-    return 0
 
 
 if __name__ == "__main__":

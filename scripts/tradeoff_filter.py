@@ -1,7 +1,6 @@
 """Binned tables of one tradeoff variant: its own snapshots (run), the reference's snapshots
 filtered with its settings (filter), or the reference's first tables (subset)."""
 
-import json
 from collections import defaultdict
 from pathlib import Path
 
@@ -10,11 +9,13 @@ from coarsedrag import atomic, stages, tradeoff
 vcfg = tradeoff.variant_config(snakemake.config, snakemake.params.variant)
 kind = snakemake.params.kind
 workdir = Path(snakemake.params.workdir)
+failed = None
 if kind == "run":
-    snapshots = [Path(p) for p in json.loads(Path(snakemake.input[0]).read_text())]
+    run = tradeoff.read_run(Path(snakemake.input[0]))
+    snapshots, failed = [Path(p) for p in run["snapshots"]], run["failed"]
 else:
     snapshots = [Path(p) for p in snakemake.input]
-tables = defaultdict(list)
+tables: dict = defaultdict(list)
 for path in snapshots:
     case = path.parent.name
     if kind == "subset":
@@ -23,4 +24,4 @@ for path in snapshots:
     out = workdir / "corrections" / case / f"{path.stem}.parquet"
     stages.filter_snapshot(path, vcfg, out)
     tables[case].append(str(out))
-atomic.write_json(Path(snakemake.output[0]), dict(tables))
+atomic.write_json(Path(snakemake.output[0]), {"failed": failed} if failed else dict(tables))

@@ -258,6 +258,19 @@ def test_parcel_samples_repeat_the_compiled_parcel_tables(n_p, width, name):
     samples, centres, nbr = coarsening.parcels(s, width, n_p, state=st_)
     again, _, _ = coarsening.parcels(s, width, n_p, state=st_, neighbours=nbr)
     np.testing.assert_array_equal(again.force["z"], samples.force["z"])
+    # over a neighbour budget (here 64 parcels at a time, 11 chunks) the seeds go in chunks
+    # and the indices are not kept: the same samples, in the same order
+    budget = 64 * 8 * n_p
+    chunked, where, none = coarsening.parcels(
+        s, width, n_p, ("x", "z"), state=st_, max_neighbour_bytes=budget
+    )
+    assert none is None and nbr is not None and nbr.shape == (s.n_particles, n_p)
+    np.testing.assert_array_equal(where, centres)
+    np.testing.assert_array_equal(chunked.force["z"], samples.force["z"])
+    np.testing.assert_array_equal(chunked.phi_f, samples.phi_f)
+    np.testing.assert_array_equal(chunked.slip["z"], samples.slip["z"])
+    whole, _, _ = coarsening.parcels(s, width, n_p, ("x", "z"), state=st_)
+    np.testing.assert_array_equal(chunked.force["x"], whole.force["x"])
     assert samples.n_p == n_p and len(centres) == s.n_particles
     assert ((centres >= 0) & (centres < s.lengths)).all()
     ref = binning.bin_samples(samples, edges, 3.0)

@@ -3,6 +3,7 @@ real demo-size study through Snakemake (short schedule)."""
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -208,3 +209,56 @@ def test_tradeoff_target_on_the_demo_box(tmp_path):
     assert (out / "tradeoff.png").stat().st_size > 10_000
     html = (out / "tradeoff.html").read_text()
     assert "few_snapshots" in html and "data:image/png;base64" in html
+
+
+def test_a_variant_whose_solver_fails_is_a_row_not_a_lost_table(tmp_path, monkeypatch):
+    """A setting that stalls the solver (MP-PIC without collision surrogates did, at 29 tau_p)
+    keeps the table of every other setting: run -> filter -> analysis -> compare carry the
+    solver's message, the row keeps its CPU cost and its errors are NaN."""
+    from coarsedrag import stages
+    from coarsedrag.runner import SolverError
+
+    cfg = config.validate(config.load("demo"))
+    vcfg = tradeoff.variant_config(cfg, "small_box")
+    calls = []
+
+    def stalls(template, rundir, log, done, **kw):
+        calls.append(rundir)
+        raise SolverError("MPPICFoam stalled in x: no new time step for 600 s after t = 0.336 s")
+
+    monkeypatch.setattr(stages, "generate_case", lambda *a, **k: None)
+    monkeypatch.setattr(stages, "simulate", stalls)
+    log = tmp_path / "run.log"
+    with open(log, "w") as fh:
+        result = tradeoff.run_variant(vcfg, tmp_path / "v", fh, tasks=1, mpi="mpirun")
+    assert len(calls) == 1 and result["snapshots"] == []
+    assert result["failed"].endswith("after t = 0.336 s") and "stalled" in log.read_text()
+    (tmp_path / "snapshots.json").write_text(json.dumps(result))
+    assert tradeoff.read_run(tmp_path / "snapshots.json") == result
+    (tmp_path / "old.json").write_text(json.dumps(["a.h5"]))  # the format before failures
+    assert tradeoff.read_run(tmp_path / "old.json") == {"snapshots": ["a.h5"], "failed": None}
+    assert tradeoff.failed_of({"failed": result["failed"]}) == result["failed"]
+    assert tradeoff.failed_of({"d50_phi0.100": ["x.parquet"]}) is None
+    bad = tmp_path / "bad" / "analysis"
+    tradeoff.write_failed_analysis(
+        [bad / f"{n}.csv" for n in ("corrections", "extrapolation", "kappa")],
+        bad.parent / "summary.json",
+        result["failed"],
+    )
+    ref = _analysis(tmp_path / "ref", 0.5, 0.0)
+    near = _analysis(tmp_path / "near", 0.55, 0.02)
+    table = tradeoff.compare(
+        ref,
+        {"near": near, "bad": bad},
+        {"reference": (100.0, 10.0), "near": (50.0, 5.0), "bad": (30.0, 0.1)},
+        {"near": "run", "bad": "run"},
+        {"near": "a", "bad": "b"},
+        failed={"bad": json.loads((bad.parent / "summary.json").read_text())["failed"]},
+    )
+    r = table.set_index("setting")
+    assert r.loc["near", "status"] == "ok" and r.loc["bad", "status"].startswith("failed: ")
+    assert r.loc["bad", "cost_ratio"] == pytest.approx(30.1 / 110)
+    assert np.isnan(tradeoff.worst_error(r.loc[["bad"]].itertuples().__next__()))
+    text = tradeoff.verdicts(table)
+    assert any(t.startswith("bad (b): saves 73 % CPU; the solver stalled: no result") for t in text)
+    assert tradeoff.plot(table, tmp_path / "t.png").stat().st_size > 10_000

@@ -316,6 +316,11 @@ def parcel_seeds(n: int, fraction: float = 1.0, seed: int = 0) -> NDArray[np.int
     return np.sort(rng.choice(n, size=max(1, int(round(fraction * n))), replace=False))
 
 
+NEIGHBOUR_BYTES = 2**28
+"""The largest (Q, n_p) neighbour array :func:`parcels` holds at once (256 MiB): beyond it the
+seeds go in chunks and the indices are not kept (31.5 M particles at n_p = 125 would be 31 GB)."""
+
+
 def parcels(
     snap: Snapshot,
     width: int,
@@ -324,14 +329,16 @@ def parcels(
     state: GridState | None = None,
     seeds: NDArray[np.int64] | None = None,
     neighbours: NDArray[np.int64] | None = None,
-) -> tuple[Samples, FloatArray, NDArray[np.int64]]:
+    max_neighbour_bytes: int = NEIGHBOUR_BYTES,
+) -> tuple[Samples, FloatArray, NDArray[np.int64] | None]:
     """Parcels of ``n_p`` (Eq. 16) as samples, the straightforward path beside
     :func:`lagrangian_tables` (whose binned parcel rows it repeats; tested): each seed (all
     particles, or ``seeds``) and its ``n_p - 1`` nearest neighbours (periodic), the mean
     resolved force and velocity, filtered values gathered at the parcel's centre. Returns the
     samples, the centres (Q, 3) where a second marker is gathered, and the (Q, n_p)
     neighbour indices (``neighbours``: those of a previous call with the same seeds, reused
-    across widths)."""
+    across widths), or None where they would exceed ``max_neighbour_bytes``: then the seeds
+    are taken in chunks of that size and the indices found again at the next call."""
     from . import kernels
 
     st = state or grid_state(snap)
@@ -339,37 +346,45 @@ def parcels(
     vp = snap.particle_volume
     x, h = snap.x, snap.spacing
     seeds = np.arange(snap.n_particles) if seeds is None else np.asarray(seeds, dtype=np.int64)
-    nbr = (
-        kernels.NeighbourIndex(x, snap.lengths, n_p).query(x[seeds], ordered=False)
-        if neighbours is None
-        else neighbours
-    )
+    forces = {d: resolved_particle_force(snap, st, AXES[d]) for d in directions}
+    chunk = max(1, int(max_neighbour_bytes) // (8 * n_p))
+    keep = neighbours is not None or len(seeds) <= chunk
+    index = None if neighbours is not None else kernels.NeighbourIndex(x, snap.lengths, n_p)
+    parts: list[tuple[FloatArray, FloatArray, dict[str, FloatArray]]] = []
+    kept: list[NDArray[np.int64]] = []
+    step = max(1, len(seeds) if keep else chunk)
+    for lo in range(0, len(seeds), step):
+        part = seeds[lo : lo + step]
+        nbr = neighbours if neighbours is not None else index.query(x[part], ordered=False)  # type: ignore[union-attr]
+        if keep:
+            kept.append(nbr)
+        got: dict[str, FloatArray] = {}
+        for d in directions:
+            px, pv, pa = kernels.parcel_means(x, snap.v, forces[d], part, nbr, (n_p,), snap.lengths)
+            got[d] = pa[0]
+        parts.append((px[0], pv[0], got))
+    centres = np.concatenate([c for c, _, _ in parts]) if parts else np.empty((0, 3))
+    vbar = np.concatenate([v for _, v, _ in parts]) if parts else np.empty((0, 3))
+    mean_force = {d: np.concatenate([g[d] for _, _, g in parts]) for d in directions}
     _, ug_f = filtering.favre_filter(1.0 - st.phi, st.u_g, width)
     phi_f = filtering.box_filter(st.phi, width)
+    phi_c = filtering.interpolate(phi_f, centres, h, conv.gather_phi)  # type: ignore[arg-type]
+    ug_c = filtering.interpolate(ug_f, centres, h, conv.gather_u)  # type: ignore[arg-type]
+    slip_vec = ug_c - vbar
     force, slip = {}, {}
-    centres: FloatArray | None = None
-    phi_c: FloatArray | None = None
-    slip_vec: FloatArray | None = None
     for d in directions:
         a = AXES[d]
-        px, pv, pa = kernels.parcel_means(
-            x, snap.v, resolved_particle_force(snap, st, a), seeds, nbr, (n_p,), snap.lengths
-        )
-        centres, vbar, f = px[0], pv[0], pa[0]
-        if phi_c is None:
-            phi_c = filtering.interpolate(phi_f, centres, h, conv.gather_phi)  # type: ignore[arg-type]
-            ug_c = filtering.interpolate(ug_f, centres, h, conv.gather_u)  # type: ignore[arg-type]
-            slip_vec = ug_c - vbar
+        f = mean_force[d]
         if conv.pressure_terms:
             gpf = filtering.box_filter(st.grad_p[..., a], width)
             f = f + vp * filtering.interpolate(gpf, centres, h, conv.gather_u)  # type: ignore[arg-type]
         force[d] = f
-        slip[d] = slip_vec[:, a]  # type: ignore[index]
-    assert phi_c is not None and slip_vec is not None and centres is not None
+        slip[d] = slip_vec[:, a]
     betas = model_betas(
         phi_c, np.linalg.norm(slip_vec, axis=1), snap.d_p, snap.rho_g, snap.mu_g, volume=False
     )
-    return Samples("parcel", width, n_p, phi_c, force, slip, betas), centres, nbr
+    out_nbr = kept[0] if keep and kept else None
+    return Samples("parcel", width, n_p, phi_c, force, slip, betas), centres, out_nbr
 
 
 # ------------------------------------------------------------ paper-scale fast path

@@ -19,6 +19,7 @@ correction curve (reliable bins of both), in absolute terms and in units of the 
 
 from __future__ import annotations
 
+import json
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -174,9 +175,18 @@ def variants(cfg: Mapping[str, Any]) -> dict[str, str]:
     return out
 
 
-def run_variant(vcfg: Mapping[str, Any], workdir: Path, log, tasks: int, mpi: str) -> list[str]:
-    """Generate, run and convert every case of a ``run`` variant; returns the snapshot paths."""
+def run_variant(
+    vcfg: Mapping[str, Any], workdir: Path, log, tasks: int, mpi: str
+) -> dict[str, Any]:
+    """Generate, run and convert every case of a ``run`` variant.
+
+    Returns ``{"snapshots": [paths], "failed": None}``, or with ``failed`` the solver's message
+    when a case's solver died or stalled: a setting that makes the solver fail is a result of
+    the tradeoff (its row says so), not a reason to lose the table of every other setting. The
+    run directory is kept; delete the variant's directory (or ``--forcerun tradeoff_run``) to
+    try again."""
     from . import stages
+    from .runner import SolverError
 
     workdir = Path(workdir)
     paths = []
@@ -185,19 +195,49 @@ def run_variant(vcfg: Mapping[str, Any], workdir: Path, log, tasks: int, mpi: st
         if not template.exists():
             stages.generate_case(vcfg, case.name, template, log=log)
         rundir = workdir / "runs" / case.name
-        stages.simulate(
-            template,
-            rundir,
-            workdir / "logs" / f"{case.name}.log",
-            workdir / "simulate" / f"{case.name}.json",
-            tasks=tasks,
-            mpi=mpi,
-        )
+        try:
+            stages.simulate(
+                template,
+                rundir,
+                workdir / "logs" / f"{case.name}.log",
+                workdir / "simulate" / f"{case.name}.json",
+                tasks=tasks,
+                mpi=mpi,
+            )
+        except SolverError as error:
+            message = f"{case.name}: {error}"
+            log.write(f"coarsedrag: the variant's solver failed, recorded in its row: {message}\n")
+            log.flush()
+            return {"snapshots": [], "failed": message}
         for k in range(1, int(vcfg["schedule"]["snapshots"]) + 1):
             out = workdir / "snapshots" / case.name / f"{k:03d}.h5"
             stages.convert(rundir, k, out, scene=str(vcfg["scene"]))
             paths.append(str(out))
-    return paths
+    return {"snapshots": paths, "failed": None}
+
+
+def read_run(path: Path) -> dict[str, Any]:
+    """A ``run`` variant's ``snapshots.json`` (a plain list of paths: written before failures
+    were recorded)."""
+    data = json.loads(Path(path).read_text())
+    if isinstance(data, list):
+        return {"snapshots": data, "failed": None}
+    return {"snapshots": list(data.get("snapshots", [])), "failed": data.get("failed")}
+
+
+def failed_of(tables: Mapping[str, Any]) -> str | None:
+    """The failure a variant's ``tables.json`` carries (None: it has tables)."""
+    failed = tables.get("failed")
+    return str(failed) if isinstance(failed, str) else None
+
+
+def write_failed_analysis(outputs: Sequence[Path], summary: Path, message: str) -> None:
+    """The analysis outputs of a variant whose solver failed: empty tables and a summary that
+    says why (the compare reports the row as failed)."""
+    for out in outputs:
+        with atomic.output(Path(out)) as tmp:
+            tmp.write_text("")
+    atomic.write_json(Path(summary), {"failed": message})
 
 
 def cpu_seconds(paths: Sequence[Path | str]) -> float:
@@ -293,8 +333,12 @@ def compare(
     kinds: Mapping[str, str],
     knobs: Mapping[str, str],
     form: str = "B",
+    failed: Mapping[str, str] | None = None,
 ) -> pd.DataFrame:
     """One row per setting (the reference first): cost and error against the reference.
+
+    ``failed`` maps a variant whose solver died or stalled to the solver's message: its row
+    keeps the CPU spent until then, its errors are NaN and ``status`` says what happened.
 
     ``reference`` and each variant dir hold ``kappa.csv`` and ``extrapolation.csv``; ``costs``
     maps a name (and ``"reference"``) to (solver, post-processing) CPU-seconds. Compared:
@@ -323,11 +367,13 @@ def compare(
         rms, rms_s, bins = _curve_errors(ref_e, e)
         wrms, wrms_s, points = _width_curve_errors(ref_c, c)
         solver, post = costs[name]
+        message = (failed or {}).get(name)
         rows.append(
             {
                 "setting": name,
                 "knob": knobs.get(name, "reference scene"),
                 "kind": kinds.get(name, "reference"),
+                "status": f"failed: {message}" if message else "ok",
                 "solver_cpu_s": solver,
                 "post_cpu_s": post,
                 "cost_ratio": (solver + post) / ref_cost if ref_cost > 0 else float("nan"),
@@ -360,7 +406,10 @@ def verdicts(table: pd.DataFrame) -> list[str]:
     out = []
     for row in table.iloc[1:].itertuples():
         err = worst_error(row)
-        if not np.isfinite(err):
+        status = str(getattr(row, "status", "ok"))
+        if status.startswith("failed"):
+            verdict = f"the solver {_failure_word(status)}: no result to compare ({status})"
+        elif not np.isfinite(err):
             verdict = "no comparable kappa or reliable curve bin: error not measurable here"
         elif err <= 1.0:
             verdict = "within the reference's own 95 % uncertainty"
@@ -375,6 +424,10 @@ def verdicts(table: pd.DataFrame) -> list[str]:
     return out
 
 
+def _failure_word(status: str) -> str:
+    return "stalled" if " stalled " in status else "failed"
+
+
 def plot(table: pd.DataFrame, out: Path) -> Path:
     import matplotlib
 
@@ -387,10 +440,12 @@ def plot(table: pd.DataFrame, out: Path) -> Path:
         err = worst_error(row)
         y = 0.0 if row.setting == "reference" else err
         marker = "*" if row.setting == "reference" else "o"
+        status = str(getattr(row, "status", "ok"))
         if not np.isfinite(y):
+            word = _failure_word(status) if status.startswith("failed") else "n/a"
             ax.scatter([row.cost_ratio], [0.0], marker="x", color="grey")
             ax.annotate(
-                f"{row.setting} (n/a)",
+                f"{row.setting} ({word})",
                 (row.cost_ratio, 0.0),
                 fontsize=8,
                 xytext=(4, 4),
@@ -499,6 +554,13 @@ def compare_stage(inputs: Any, cfg: Mapping[str, Any], outputs: Any) -> pd.DataF
             solver = (gen + run) * (warm + k) / (warm + n) + cpu_seconds(_first(convert, k))
             costs[name] = (solver, cpu_seconds(_first(filt, k)))
     dirs = {name: Path(inputs[f"analysis_{name}"]).parent for name in kinds}
+    failed = {}
+    for name, d in dirs.items():
+        summary = d.parent / "summary.json"  # written with the analysis
+        if summary.exists():
+            message = json.loads(summary.read_text()).get("failed")
+            if message:
+                failed[name] = str(message)
     table = compare(
         Path(inputs.reference[0]).parent,
         dirs,
@@ -506,6 +568,7 @@ def compare_stage(inputs: Any, cfg: Mapping[str, Any], outputs: Any) -> pd.DataF
         kinds,
         {name: knob_text(overrides[name]) for name in kinds},
         form=stages.primary_form(cfg),
+        failed=failed,
     )
     with atomic.output(outputs.table) as tmp:
         table.to_csv(tmp, index=False)
