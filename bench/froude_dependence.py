@@ -75,7 +75,7 @@ def main() -> int:
             else "none (no reliable Delta_f -> infinity bins)"
         )
         print(
-            f"\n== {res.name}: Fr_p = {fr:.1f}, box {box_lengths(res.name):.2f} v_t^2/g across; "
+            f"\n== {res.name}: Fr_p = {fr:.1f}, box {box_lengths(res.name)[0]:.2f} v_t^2/g across; "
             f"fitted kappa {kap}; paper {paper:.2f}{note}"
         )
         if len(dyn):
@@ -103,14 +103,15 @@ def main() -> int:
     return 0
 
 
-def box_lengths(scene: str) -> float:
-    """The scene's box across in v_t^2/g (the Wen & Yu v_t of its first case)."""
+def box_lengths(scene: str) -> tuple[float, float]:
+    """The scene's box across in v_t^2/g (the Wen & Yu v_t of its first case) and in d_p."""
     from coarsedrag import config, physics
 
     cfg = config.validate(config.load(scene))
     case = config.cases(cfg)[0]
     v_t = physics.wen_yu_terminal_velocity(case.d_p, 0.0, case.material)
-    return float(min(case.lengths[:2]) / (v_t**2 / case.material.gravity))
+    across = float(min(case.lengths[:2]))
+    return across / (v_t**2 / case.material.gravity), across / case.d_p
 
 
 def compare_pair(a: tuple, b: tuple) -> None:
@@ -119,19 +120,23 @@ def compare_pair(a: tuple, b: tuple) -> None:
     (fr_a, fit_a, dyn_a, box_a), (fr_b, fit_b, dyn_b, box_b) = a, b
     name_a, name_b = dyn_a["scene"].iloc[0], dyn_b["scene"].iloc[0]
     same_fr = fr_b < 1.01 * fr_a
-    same_box = abs(box_b - box_a) < 0.05 * box_a
+    same_l = abs(box_b[0] - box_a[0]) < 0.05 * box_a[0]
+    same_dp = abs(box_b[1] - box_a[1]) < 0.05 * box_a[1]
     what = (
         "same Fr_p, different box: the box's effect alone (a control)"
-        if same_fr and not same_box
+        if same_fr and not same_l
         else "same Fr_p and box: a repeat"
         if same_fr
-        else "Fr_p changes in the same box: the paper's question"
-        if same_box
-        else "Fr_p AND the box (in v_t^2/g) change: the ratios mix the two"
+        else "Fr_p changes in the same box in v_t^2/g"
+        if same_l
+        else "Fr_p changes in the same box in d_p, as in the paper (240 d_p at every Fr_p), so "
+        "the box in v_t^2/g changes with it"
+        if same_dp
+        else "Fr_p AND the box change: the ratios mix the two"
     )
     print(
-        f"\n== {name_a} (Fr_p {fr_a:.1f}, {box_a:.2f} L across) -> {name_b} "
-        f"(Fr_p {fr_b:.1f}, {box_b:.2f} L across): {what}"
+        f"\n== {name_a} (Fr_p {fr_a:.1f}, {box_a[0]:.2f} L = {box_a[1]:.0f} d_p across) -> "
+        f"{name_b} (Fr_p {fr_b:.1f}, {box_b[0]:.2f} L = {box_b[1]:.0f} d_p across): {what}"
     )
     if fit_a and fit_b:
         print(f"fitted kappa ratio {float(fit_b['kappa']) / float(fit_a['kappa']):.3f}")
