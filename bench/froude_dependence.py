@@ -88,7 +88,7 @@ def main() -> int:
                     print(f"  K per phi^ bin at {r['filter_dp']:g} d_p: " + ", ".join(
                         f"{b['phi_lo']:g}-{b['phi_hi']:g}: {b['K']:.3g} ({b['weight']:.0%})"
                         for b in bins))  # fmt: skip
-        per_scene.append((fr, fit, dyn, box_lengths(res.name)))
+        per_scene.append((fr, fit, dyn, box_lengths(res.name), res.name))
     if len(per_scene) < 2:
         print(
             "\nOne scene only: whether the dynamic K follows the Froude dependence "
@@ -97,14 +97,16 @@ def main() -> int:
         return 0
     # every pair: a change of Fr_p in the same box (in v_t^2/g) is the paper's question; a
     # change of box at one Fr_p is the control that says how much of a K ratio is the box's
-    for i, (fr_a, fit_a, dyn_a, box_a) in enumerate(per_scene):
-        for fr_b, fit_b, dyn_b, box_b in per_scene[i + 1 :]:
-            compare_pair((fr_a, fit_a, dyn_a, box_a), (fr_b, fit_b, dyn_b, box_b))
+    for i, a in enumerate(per_scene):
+        for b in per_scene[i + 1 :]:
+            compare_pair(a, b)
     return 0
 
 
 def box_lengths(scene: str) -> tuple[float, float]:
-    """The scene's box across in v_t^2/g (the Wen & Yu v_t of its first case) and in d_p."""
+    """The scene's box across in v_t^2/g and in d_p (first case). v_t here is Wen & Yu's
+    terminal velocity, as in the scene warnings and the README's box sizes; Fr_p (the paper's)
+    uses the Stokes v_t = tau_p g, so the box in v_t^2/g is not the box in d_p over Fr_p."""
     from coarsedrag import config, physics
 
     cfg = config.validate(config.load(scene))
@@ -117,8 +119,7 @@ def box_lengths(scene: str) -> tuple[float, float]:
 def compare_pair(a: tuple, b: tuple) -> None:
     if b[0] < a[0]:
         a, b = b, a
-    (fr_a, fit_a, dyn_a, box_a), (fr_b, fit_b, dyn_b, box_b) = a, b
-    name_a, name_b = dyn_a["scene"].iloc[0], dyn_b["scene"].iloc[0]
+    (fr_a, fit_a, dyn_a, box_a, name_a), (fr_b, fit_b, dyn_b, box_b, name_b) = a, b
     same_fr = fr_b < 1.01 * fr_a
     same_l = abs(box_b[0] - box_a[0]) < 0.05 * box_a[0]
     same_dp = abs(box_b[1] - box_a[1]) < 0.05 * box_a[1]
@@ -145,6 +146,9 @@ def compare_pair(a: tuple, b: tuple) -> None:
     if not same_fr:
         p_a, p_b = paper_kappa(fr_a)[0], paper_kappa(fr_b)[0]
         print(f"paper kappa ratio {p_b / p_a:.3f}")
+    if dyn_a.empty or dyn_b.empty:
+        print("dynamic K: n/a (a scene has no dynamic-K rows)")
+        return
     key = {"filter_dp": lambda f: f["filter_dp"].round(6)}  # 8.999999999999998 is 9
     both = dyn_a.assign(**key).merge(dyn_b.assign(**key), on="filter_dp", suffixes=("_a", "_b"))
     for _, r in both.iterrows():

@@ -205,6 +205,7 @@ def get_tradeoff_compare_input(wildcards):
     }
     for name in TRADEOFF:
         out[f"analysis_{name}"] = f"{TRADE}/{name}/analysis/kappa.csv"
+        out[f"summary_{name}"] = f"{TRADE}/{name}/summary.json"
         out[f"filter_{name}"] = f"{TRADE}/{name}/benchmarks/filter.tsv"
         if TRADEOFF[name] == "run":
             out[f"run_{name}"] = f"{TRADE}/{name}/benchmarks/run.tsv"

@@ -189,14 +189,31 @@ def test_a_solver_that_stops_advancing_is_stopped_and_named(tmp_path):
     log = io.StringIO()
     start = time.monotonic()
     with pytest.raises(
-        runner.SolverError,
+        runner.SolverFailed,
         match=r"stalled in .*t = 0\.2 s; last Courant number mean 0\.31, max 1\.1",
-    ):
+    ) as caught:
         runner._stream(
             [sys.executable, str(script)], tmp_path, log, 1.0, io.StringIO(), stall=(1.0, 5.0)
         )
+    assert caught.value.kind == "stalled"
     assert time.monotonic() - start < 30
     assert "stopped a stalled solver" in log.getvalue()
+
+
+@pytest.mark.parametrize(
+    ("code", "failed"), [("import os; os.abort()", True), ("raise SystemExit(3)", True),
+                         ("import os, signal; os.kill(os.getpid(), signal.SIGTERM)", False)],
+)  # fmt: skip
+def test_a_solver_that_dies_of_itself_is_told_from_one_killed_from_outside(tmp_path, code, failed):
+    """SIGABRT or an error exit is the solver's own failure (a tradeoff records it as the
+    setting's result); SIGTERM (a time limit, Ctrl-C) is not: it stays a plain SolverError."""
+    import io
+
+    script = tmp_path / "die.py"
+    script.write_text(f"print('Time = 0.1', flush=True)\n{code}\n")
+    with pytest.raises(runner.SolverError, match="died in") as caught:
+        runner._stream([sys.executable, str(script)], tmp_path, io.StringIO(), 1.0, io.StringIO())
+    assert isinstance(caught.value, runner.SolverFailed) is failed
 
 
 def test_the_largest_courant_number_printed_is_returned(tmp_path):

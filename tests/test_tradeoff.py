@@ -216,7 +216,7 @@ def test_a_variant_whose_solver_fails_is_a_row_not_a_lost_table(tmp_path, monkey
     keeps the table of every other setting: run -> filter -> analysis -> compare carry the
     solver's message, the row keeps its CPU cost and its errors are NaN."""
     from coarsedrag import stages
-    from coarsedrag.runner import SolverError
+    from coarsedrag.runner import SolverError, SolverFailed
 
     cfg = config.validate(config.load("demo"))
     vcfg = tradeoff.variant_config(cfg, "small_box")
@@ -224,7 +224,11 @@ def test_a_variant_whose_solver_fails_is_a_row_not_a_lost_table(tmp_path, monkey
 
     def stalls(template, rundir, log, done, **kw):
         calls.append(rundir)
-        raise SolverError("MPPICFoam stalled in x: no new time step for 600 s after t = 0.336 s")
+        raise SolverFailed(
+            "stalled",
+            "MPPICFoam stalled in x: no new time step for 600 s after t = 0.336 s; last "
+            "Courant number mean 0.1, max 0.65. Stopped; the written times are kept.",
+        )
 
     monkeypatch.setattr(stages, "generate_case", lambda *a, **k: None)
     monkeypatch.setattr(stages, "simulate", stalls)
@@ -232,7 +236,8 @@ def test_a_variant_whose_solver_fails_is_a_row_not_a_lost_table(tmp_path, monkey
     with open(log, "w") as fh:
         result = tradeoff.run_variant(vcfg, tmp_path / "v", fh, tasks=1, mpi="mpirun")
     assert len(calls) == 1 and result["snapshots"] == []
-    assert result["failed"].endswith("after t = 0.336 s") and "stalled" in log.read_text()
+    assert result["failed"].startswith("stalled: d") and "after t = 0.336 s" in result["failed"]
+    assert "stalled" in log.read_text()
     (tmp_path / "snapshots.json").write_text(json.dumps(result))
     assert tradeoff.read_run(tmp_path / "snapshots.json") == result
     (tmp_path / "old.json").write_text(json.dumps(["a.h5"]))  # the format before failures
@@ -256,9 +261,20 @@ def test_a_variant_whose_solver_fails_is_a_row_not_a_lost_table(tmp_path, monkey
         failed={"bad": json.loads((bad.parent / "summary.json").read_text())["failed"]},
     )
     r = table.set_index("setting")
-    assert r.loc["near", "status"] == "ok" and r.loc["bad", "status"].startswith("failed: ")
+    assert r.loc["near", "status"] == "ok" and r.loc["bad", "status"].startswith("stalled: ")
     assert r.loc["bad", "cost_ratio"] == pytest.approx(30.1 / 110)
     assert np.isnan(tradeoff.worst_error(r.loc[["bad"]].itertuples().__next__()))
     text = tradeoff.verdicts(table)
-    assert any(t.startswith("bad (b): saves 73 % CPU; the solver stalled: no result") for t in text)
+    assert (
+        "bad (b): the solver stalled after 27 % of the reference's CPU: no result to compare "
+        "(stalled: d75_phi0.100: MPPICFoam stalled in x: no new time step for 600 s after "
+        "t = 0.336 s; last Courant number mean 0.1, max 0.65)"
+    ) in text
     assert tradeoff.plot(table, tmp_path / "t.png").stat().st_size > 10_000
+
+    def refused(template, rundir, log, done, **kw):  # a set-up error, not the setting's result
+        raise SolverError(f"{rundir} holds a run of a different case set-up")
+
+    monkeypatch.setattr(stages, "simulate", refused)
+    with open(log, "w") as fh, pytest.raises(SolverError, match="different case set-up"):
+        tradeoff.run_variant(vcfg, tmp_path / "v", fh, tasks=1, mpi="mpirun")

@@ -79,7 +79,7 @@ def _method_samples(
     method: str,
     width: int,
     parcel_sizes: Sequence[int],
-    neighbours: dict[int, np.ndarray],
+    neighbours: dict[int, np.ndarray | None],
     seeds: np.ndarray | None = None,
 ) -> list[tuple[coarsening.Samples, np.ndarray | None]]:
     """The samples of one method and width with their positions (None on the grid); parcels
@@ -124,7 +124,7 @@ def _per_case(
         h = float(snap.spacing[0])
         cell_dp = h / snap.d_p
         per: dict[str, list[pd.DataFrame]] = {k: [] for k in settings["markers"]}
-        neighbours: dict[int, np.ndarray] = {}
+        neighbours: dict[int, np.ndarray | None] = {}
         for w in widths:
             for method in settings["methods"]:
                 sizes = ana.get("parcel_sizes", [1])

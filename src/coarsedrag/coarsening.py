@@ -363,8 +363,11 @@ def parcels(
             px, pv, pa = kernels.parcel_means(x, snap.v, forces[d], part, nbr, (n_p,), snap.lengths)
             got[d] = pa[0]
         parts.append((px[0], pv[0], got))
-    centres = np.concatenate([c for c, _, _ in parts]) if parts else np.empty((0, 3))
-    vbar = np.concatenate([v for _, v, _ in parts]) if parts else np.empty((0, 3))
+    if not parts:  # no seeds: empty samples
+        parts = [(np.empty((0, 3)), np.empty((0, 3)), {d: np.empty(0) for d in directions})]
+        kept = [np.empty((0, n_p), dtype=np.int64)]
+    centres = np.concatenate([c for c, _, _ in parts])
+    vbar = np.concatenate([v for _, v, _ in parts])
     mean_force = {d: np.concatenate([g[d] for _, _, g in parts]) for d in directions}
     _, ug_f = filtering.favre_filter(1.0 - st.phi, st.u_g, width)
     phi_f = filtering.box_filter(st.phi, width)

@@ -13,6 +13,7 @@ import math
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -35,6 +36,21 @@ STALL_STEPS = 100.0
 
 class SolverError(RuntimeError):
     pass
+
+
+class SolverFailed(SolverError):
+    """The solver itself stalled or died (not an external kill, not a set-up error): what a
+    setting can cause, so a tradeoff records it as that setting's result. ``kind``:
+    ``"stalled"`` or ``"died"``."""
+
+    def __init__(self, kind: str, message: str) -> None:
+        super().__init__(message)
+        self.kind = kind
+
+
+# exits that mean the solver was killed from outside (Ctrl-C, SIGTERM from Slurm's time
+# limit or the stall watch's caller, SIGKILL from the OOM killer), directly or via mpirun
+_KILLED = {-signal.SIGINT, -signal.SIGTERM, -signal.SIGKILL, 130, 137, 143}
 
 
 class _StallWatch:
@@ -248,18 +264,22 @@ def _stream(
     if watch.stalled_for is not None:
         log.write(f"coarsedrag: stopped a stalled solver after {watch.stalled_for:.0f} s\n")
         log.flush()
-        raise SolverError(
+        raise SolverFailed(
+            "stalled",
             f"{cmd[0]} stalled in {cwd}: no new time step for {watch.stalled_for:.0f} s "
             f"(limit {watch.limit:.0f} s: {stall[1]:g} x its slowest step, at least "
             f"{stall[0]:g} s) after t = {t} s; last Courant number {courant}. Stopped; the "
             "written times are kept. A Courant number near or above 1 means the step is too "
-            "long for the flow (clusters raise the slip): shorten solver.cfl"
+            "long for the flow (clusters raise the slip): shorten solver.cfl",
         )
     if proc.returncode != 0:
-        raise SolverError(
+        message = (
             f"{cmd[0]} died in {cwd} (exit {proc.returncode}); the run directory is kept, "
             "rerun the workflow to resume from the latest complete time"
         )
+        if proc.returncode in _KILLED:  # killed from outside: not the solver's doing
+            raise SolverError(message)
+        raise SolverFailed("died", message)
     return courant_max
 
 

@@ -180,13 +180,14 @@ def run_variant(
 ) -> dict[str, Any]:
     """Generate, run and convert every case of a ``run`` variant.
 
-    Returns ``{"snapshots": [paths], "failed": None}``, or with ``failed`` the solver's message
-    when a case's solver died or stalled: a setting that makes the solver fail is a result of
-    the tradeoff (its row says so), not a reason to lose the table of every other setting. The
-    run directory is kept; delete the variant's directory (or ``--forcerun tradeoff_run``) to
-    try again."""
+    Returns ``{"snapshots": [paths], "failed": None}``, or with ``failed`` ``"stalled: ..."``
+    or ``"died: ..."`` and the solver's message when a case's solver stalled or died of itself
+    (:class:`runner.SolverFailed`): a setting that makes the solver fail is a result of the
+    tradeoff (its row says so), not a reason to lose the table of every other setting. Set-up
+    errors and kills from outside (Ctrl-C, a time limit) still fail the job. The run directory
+    is kept; delete the variant's directory to try again."""
     from . import stages
-    from .runner import SolverError
+    from .runner import SolverFailed
 
     workdir = Path(workdir)
     paths = []
@@ -204,8 +205,8 @@ def run_variant(
                 tasks=tasks,
                 mpi=mpi,
             )
-        except SolverError as error:
-            message = f"{case.name}: {error}"
+        except SolverFailed as error:
+            message = f"{error.kind}: {case.name}: {error}"
             log.write(f"coarsedrag: the variant's solver failed, recorded in its row: {message}\n")
             log.flush()
             return {"snapshots": [], "failed": message}
@@ -337,8 +338,9 @@ def compare(
 ) -> pd.DataFrame:
     """One row per setting (the reference first): cost and error against the reference.
 
-    ``failed`` maps a variant whose solver died or stalled to the solver's message: its row
-    keeps the CPU spent until then, its errors are NaN and ``status`` says what happened.
+    ``failed`` maps a variant whose solver stalled or died to ``"stalled: <message>"`` (or
+    ``"died: ..."``): that is its row's ``status`` (``ok`` otherwise); the row keeps the CPU
+    spent until then and its errors are NaN.
 
     ``reference`` and each variant dir hold ``kappa.csv`` and ``extrapolation.csv``; ``costs``
     maps a name (and ``"reference"``) to (solver, post-processing) CPU-seconds. Compared:
@@ -373,7 +375,7 @@ def compare(
                 "setting": name,
                 "knob": knobs.get(name, "reference scene"),
                 "kind": kinds.get(name, "reference"),
-                "status": f"failed: {message}" if message else "ok",
+                "status": str(message) if message else "ok",
                 "solver_cpu_s": solver,
                 "post_cpu_s": post,
                 "cost_ratio": (solver + post) / ref_cost if ref_cost > 0 else float("nan"),
@@ -407,9 +409,15 @@ def verdicts(table: pd.DataFrame) -> list[str]:
     for row in table.iloc[1:].itertuples():
         err = worst_error(row)
         status = str(getattr(row, "status", "ok"))
-        if status.startswith("failed"):
-            verdict = f"the solver {_failure_word(status)}: no result to compare ({status})"
-        elif not np.isfinite(err):
+        if status != "ok":
+            first = status.split(". ")[0]  # the message's first sentence: what, where, when
+            out.append(
+                f"{row.setting} ({row.knob}): the solver {_failure_word(status)} after "
+                f"{100 * row.cost_ratio:.0f} % of the reference's CPU: no result to compare "
+                f"({first})"
+            )
+            continue
+        if not np.isfinite(err):
             verdict = "no comparable kappa or reliable curve bin: error not measurable here"
         elif err <= 1.0:
             verdict = "within the reference's own 95 % uncertainty"
@@ -425,7 +433,8 @@ def verdicts(table: pd.DataFrame) -> list[str]:
 
 
 def _failure_word(status: str) -> str:
-    return "stalled" if " stalled " in status else "failed"
+    """``stalled`` or ``died``: the kind a failed row's status starts with."""
+    return status.split(":", 1)[0]
 
 
 def plot(table: pd.DataFrame, out: Path) -> Path:
@@ -442,7 +451,7 @@ def plot(table: pd.DataFrame, out: Path) -> Path:
         marker = "*" if row.setting == "reference" else "o"
         status = str(getattr(row, "status", "ok"))
         if not np.isfinite(y):
-            word = _failure_word(status) if status.startswith("failed") else "n/a"
+            word = _failure_word(status) if status != "ok" else "n/a"
             ax.scatter([row.cost_ratio], [0.0], marker="x", color="grey")
             ax.annotate(
                 f"{row.setting} ({word})",
@@ -555,12 +564,10 @@ def compare_stage(inputs: Any, cfg: Mapping[str, Any], outputs: Any) -> pd.DataF
             costs[name] = (solver, cpu_seconds(_first(filt, k)))
     dirs = {name: Path(inputs[f"analysis_{name}"]).parent for name in kinds}
     failed = {}
-    for name, d in dirs.items():
-        summary = d.parent / "summary.json"  # written with the analysis
-        if summary.exists():
-            message = json.loads(summary.read_text()).get("failed")
-            if message:
-                failed[name] = str(message)
+    for name in kinds:
+        message = json.loads(Path(inputs[f"summary_{name}"]).read_text()).get("failed")
+        if message:
+            failed[name] = str(message)
     table = compare(
         Path(inputs.reference[0]).parent,
         dirs,
