@@ -145,6 +145,21 @@ def test_width_curves_are_compared_with_the_interpolated_reference():
     assert points == 1 and rms == pytest.approx(0.03) and scaled == pytest.approx(0.6)
     outside = ref.iloc[:1].assign(filter_dp=[21.0])  # beyond the reference's widths: skipped
     assert tradeoff._width_curve_errors(ref, outside)[2] == 0
+    # the one-cell filter is 1 by identity in the reference (a zero-width interval, up to
+    # round-off): a variant off it (the recomputed convention) counts in the absolute error
+    # but is not scaled by a 1e-16 half-width (that gave "1.2e14 half-widths" on clusters-small)
+    one = ref.iloc[:1].assign(filter_dp=3.0, ratio=1.0, ratio_lo=1.0 - 1e-16, ratio_hi=1.0 + 1e-16)
+    both = pd.concat([one, ref])
+    var = pd.concat([one.assign(ratio=1.1), ref.iloc[:1].assign(ratio=0.74)])
+    rms, scaled, points = tradeoff._width_curve_errors(both, var)
+    assert points == 2 and rms == pytest.approx(np.sqrt((0.1**2 + 0.05**2) / 2))
+    assert scaled == pytest.approx(1.0)  # the 9 d_p point alone: 0.05 / 0.05
+    # with the filter widths in cells (as the analysis writes them) the one-cell filter is
+    # the identity check, not compared at all
+    cells = {"filter_cells": [1, 3, 5]}
+    rms, scaled, points = tradeoff._width_curve_errors(both.assign(**cells), var.assign(
+        filter_cells=[1, 3]))  # fmt: skip
+    assert points == 1 and rms == pytest.approx(0.05) and scaled == pytest.approx(1.0)
 
 
 CI_SCENE = """scene: tradeoffci

@@ -30,6 +30,8 @@ import pandas as pd
 from . import atomic, config
 
 KINDS = ("run", "filter", "subset")
+DEGENERATE = 1e-9
+"""A reference half-width below this (relative) is no interval: errors are not scaled by it."""
 
 
 class TradeoffError(ValueError):
@@ -281,7 +283,7 @@ def _curve_errors(ref: pd.DataFrame, var: pd.DataFrame) -> tuple[float, float, i
         return float("nan"), float("nan"), 0
     diff = m["intercept_var"] - m["intercept_ref"]
     half = 0.5 * (m["intercept_hi_ref"] - m["intercept_lo_ref"])
-    scaled = diff / half.where(half > 0)
+    scaled = diff / half.where(half > DEGENERATE * np.maximum(1.0, m["intercept_ref"].abs()))
     return (
         float(np.sqrt((diff**2).mean())),
         float(np.sqrt(np.nanmean(scaled**2))),
@@ -292,7 +294,8 @@ def _curve_errors(ref: pd.DataFrame, var: pd.DataFrame) -> tuple[float, float, i
 def _width_curve_errors(ref: pd.DataFrame, var: pd.DataFrame) -> tuple[float, float, int]:
     """(rms, rms in reference half-widths, points) of the correction curves at the variant's
     filter widths: the reference interpolated linearly in Delta_f/d_p between its widths
-    (no extrapolation), bins reliable in both."""
+    (no extrapolation), bins reliable in both, filters wider than one cell (the one-cell
+    filter is 1 by identity in the solver's convention: a check, not a coarse-grid value)."""
     keys = ["method", "direction", "n_p", "phi_lo", "phi_hi"]
     if ref.empty or var.empty:
         return float("nan"), float("nan"), 0
@@ -301,6 +304,8 @@ def _width_curve_errors(ref: pd.DataFrame, var: pd.DataFrame) -> tuple[float, fl
         ok = frame["reliable"].astype(bool) & np.isfinite(
             pd.to_numeric(frame["ratio"], errors="coerce")
         )
+        if "filter_cells" in frame:  # the one-cell filter is the identity check, not a
+            ok &= frame["filter_cells"] > 1  # coarse-grid correction: not compared
         return frame[ok]
 
     r, v = usable(ref), usable(var)
@@ -320,7 +325,9 @@ def _width_curve_errors(ref: pd.DataFrame, var: pd.DataFrame) -> tuple[float, fl
             at = float(np.interp(w, wr, rg["ratio"].to_numpy(float)))
             half = float(np.interp(w, wr, 0.5 * (rg["ratio_hi"] - rg["ratio_lo"]).to_numpy(float)))
             diffs.append(ratio - at)
-            scaled.append((ratio - at) / half if half > 0 else np.nan)
+            # a degenerate interval (the one-cell filter, 1 by identity in the reference's
+            # convention): an absolute error there, but no unit to measure it in
+            scaled.append((ratio - at) / half if half > DEGENERATE * max(1.0, abs(at)) else np.nan)
     if not diffs:
         return float("nan"), float("nan"), 0
     d = np.asarray(diffs)
@@ -478,6 +485,8 @@ def plot(table: pd.DataFrame, out: Path) -> Path:
     ax.axhline(1.0, color="k", lw=0.8, ls="--")
     ax.set_xscale("log")
     lo, hi = ax.get_xlim()
+    hi *= 2.0  # room for the labels of the costliest points
+    ax.set_xlim(lo, hi)
     ticks = [t for t in (0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10, 20) if lo <= t <= hi]
     ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
     ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
