@@ -68,6 +68,7 @@ def main() -> int:
             continue
         fr = float(dyn["Fr_p"].iloc[0]) if len(dyn) else float(fit["Fr_p"])  # type: ignore[index,arg-type]
         paper, note = paper_kappa(fr)
+        box = box_lengths(res.name)  # (v_t^2/g, d_p) across, once per scene
         kap = (
             f"{fit['kappa']:.3g} [{fit['kappa_lo']:.3g}, {fit['kappa_hi']:.3g}]"
             f" ({'baseline-divided' if fit.get('baseline_divided') else 'raw'})"
@@ -75,7 +76,7 @@ def main() -> int:
             else "none (no reliable Delta_f -> infinity bins)"
         )
         print(
-            f"\n== {res.name}: Fr_p = {fr:.1f}, box {box_lengths(res.name)[0]:.2f} v_t^2/g across; "
+            f"\n== {res.name}: Fr_p = {fr:.1f}, box {box[0]:.2f} v_t^2/g across; "
             f"fitted kappa {kap}; paper {paper:.2f}{note}"
         )
         if len(dyn):
@@ -88,7 +89,7 @@ def main() -> int:
                     print(f"  K per phi^ bin at {r['filter_dp']:g} d_p: " + ", ".join(
                         f"{b['phi_lo']:g}-{b['phi_hi']:g}: {b['K']:.3g} ({b['weight']:.0%})"
                         for b in bins))  # fmt: skip
-        per_scene.append((fr, fit, dyn, box_lengths(res.name), res.name))
+        per_scene.append((fr, fit, dyn, box, res.name))
     if len(per_scene) < 2:
         print(
             "\nOne scene only: whether the dynamic K follows the Froude dependence "
