@@ -5,7 +5,8 @@
 # backend knob runs its MP-PIC twin). Not run yet: `coarsedrag cost clusters-dem` gives 2.7
 # wall-hours on 2 ranks with the cost model's 1.5 safety factor, 1.8 h without it (DPMFoam's
 # 6.0e-6 CPU-s per particle per collision step from bench/solver_cost.py; ~94 collision steps
-# per fluid step at 50 um).
+# per fluid step at 50 um). It runs in restart chunks of under half an hour (cost.max_runtime_h),
+# so that a stopped session loses at most one chunk's progress since its last written time.
 scene: clusters-dem
 purpose: demo
 cases:
@@ -24,3 +25,5 @@ solver:
 analysis:
   filter_cells: [1, 3, 5, 7]
   parcel_sizes: [1, 8, 27]
+cost:
+  max_runtime_h: 0.5
