@@ -11,6 +11,12 @@ Reads each scene's summary.json (its ``kappa`` and ``beyond`` entries). With two
 Froude numbers it prints, per common filter width in d_p, the ratio of K between the
 largest and the smallest Fr_p beside the ratio of the fitted kappa: a dynamic procedure that
 captured the Froude dependence would move by the same factor.
+
+K multiplies h f(Delta) in the model (H = 1 - K h f, Igci & Sundaresan's f of the filter
+Froude number v_t^2 / (g Delta)): at one width in d_p, f is ~4x smaller at 75 um than at
+50 um, which inflates K by the same factor. K f(Delta), the coefficient of h at that width
+(-> kappa as Delta -> infinity, where f -> 1), is printed beside K; it is what the fitted
+kappa's ratio compares with.
 """
 
 from __future__ import annotations
@@ -80,8 +86,12 @@ def main() -> int:
             f"fitted kappa {kap}; paper {paper:.2f}{note}"
         )
         if len(dyn):
+            if "f_delta" in dyn:
+                dyn["Kf_dynamic"] = dyn["K_dynamic_mean"] * dyn["f_delta"]
+                dyn["Kf_true"] = dyn["K_true_mean"] * dyn["f_delta"]
             cols = ["filter_dp", "test_cells", "K_dynamic_mean", "K_dynamic_sd", "K_true_mean",
-                    "K_true_sd", "snapshots"]  # fmt: skip
+                    "K_true_sd", "f_delta", "Kf_dynamic", "Kf_true", "snapshots"]  # fmt: skip
+            cols = [c for c in cols if c in dyn]
             print(dyn[cols].to_string(index=False, float_format=lambda v: f"{v:.3g}"))
             for _, r in dyn.iterrows():
                 bins = r.get("K_by_phi")
@@ -159,6 +169,12 @@ def compare_pair(a: tuple, b: tuple) -> None:
             f"{r['K_true_mean_b'] / r['K_true_mean_a']:.3f}, K_dynamic / K_true "
             f"{r['K_dynamic_mean_a'] / r['K_true_mean_a']:.3f} -> "
             f"{r['K_dynamic_mean_b'] / r['K_true_mean_b']:.3f}"
+            + (
+                f"; K f(Delta) ratio: dynamic {r['Kf_dynamic_b'] / r['Kf_dynamic_a']:.3f}, "
+                f"true {r['Kf_true_b'] / r['Kf_true_a']:.3f}"
+                if "Kf_true_a" in r
+                else ""
+            )
         )
 
 

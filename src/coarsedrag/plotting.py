@@ -120,7 +120,8 @@ def _finish_limits(fig, ax, title: str, rows: list, out_png: Path) -> pd.DataFra
     ax.set_ylabel(r"$\Delta_f \to \infty$ correction")
     ax.set_title(title, fontsize=9)
     if ax.get_legend_handles_labels()[0]:  # none where no bin has enough data (extremes)
-        ax.legend(loc="best")
+        # below the axes: inside, "best" put it over the dilute bins' intercepts
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize=7)
     else:
         ax.text(0.5, 0.5, "no bin with enough data", ha="center", transform=ax.transAxes)
     return _save(fig, out_png, pd.concat(rows) if rows else pd.DataFrame())
@@ -391,7 +392,7 @@ def limit_vs_phi(
         series.append(("parcel", largest, "C3", "^", f"parcels, $n_p$ = {largest}"))
     rows = []
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots()
+        fig, ax = plt.subplots(figsize=(5.0, 4.8))
         for method, n_p, color, marker, label in series:
             g = sel[(sel["method"] == method) & (sel["n_p"] == n_p)]
             g = g[np.isfinite(g["intercept"])].sort_values("phi_lo")
@@ -450,7 +451,7 @@ def limits_by_froude(
     sel = ext[(ext["method"] == method) & (ext["direction"] == direction) & (ext["n_p"] == 1)]
     rows = []
     with plt.rc_context(STYLE):
-        fig, ax = plt.subplots()
+        fig, ax = plt.subplots(figsize=(5.0, 4.8))
         frs = sorted(sel["Fr_p"].unique())
         colors = plt.cm.viridis(np.linspace(0.0, 0.85, max(1, len(frs))))
         for color, fr in zip(colors, frs, strict=False):
