@@ -13,10 +13,10 @@ largest and the smallest Fr_p beside the ratio of the fitted kappa: a dynamic pr
 captured the Froude dependence would move by the same factor.
 
 K multiplies h f(Delta) in the model (H = 1 - K h f, Igci & Sundaresan's f of the filter
-Froude number v_t^2 / (g Delta)): at one width in d_p, f is ~4x smaller at 75 um than at
-50 um, which inflates K by the same factor. K f(Delta), the coefficient of h at that width
-(-> kappa as Delta -> infinity, where f -> 1), is printed beside K; it is what the fitted
-kappa's ratio compares with.
+Froude number v_t^2 / (g Delta)): at one width in d_p, f is several times smaller at 75 um
+than at 50 um (the ``f_delta`` column), which inflates K by about that factor. K f(Delta),
+the coefficient of h at that width (-> kappa as Delta -> infinity, where f -> 1), is printed
+beside K; it is what the fitted kappa's ratio compares with.
 """
 
 from __future__ import annotations
