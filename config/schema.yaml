@@ -208,14 +208,14 @@ properties:
       knobs:
         type: object
         additionalProperties: false
-        description: "knobs derived from whatever scene runs (each scene gets valid variants)"
+        description: "knobs derived from whatever scene runs (each scene gets valid variants); null switches one off"
         properties:
           backend: {type: boolean, default: true, description: "DEM <-> MP-PIC"}
-          young_factor: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 0.1}
-          box_factor: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.75}
-          cell_factor: {type: number, exclusiveMinimum: 1, maximum: 10, default: 1.333}
-          snapshots_factor: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5}
-          parcel_seed_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.25}
+          young_factor: {type: [number, "null"], exclusiveMinimum: 0, maximum: 1000, default: 0.1}
+          box_factor: {type: [number, "null"], exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.75}
+          cell_factor: {type: [number, "null"], exclusiveMinimum: 1, maximum: 10, default: 1.333}
+          snapshots_factor: {type: [number, "null"], exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5}
+          parcel_seed_fraction: {type: [number, "null"], exclusiveMinimum: 0, maximum: 1, default: 0.25}
           resolved_force: {type: boolean, default: true, description: "the solver's drag <-> the authors' recomputed convention"}
           mppic_surrogates: {type: boolean, default: true, description: "mppic scenes: MPPICFoam's damping and isotropy models on <-> off"}
       variants:

@@ -36,6 +36,22 @@ def test_derived_variants_are_valid_for_every_scene(scene):
         assert abs(e / coarse["domain"]["cell_dp"] - round(e / coarse["domain"]["cell_dp"])) < 1e-9
 
 
+def test_a_null_knob_is_off():
+    """An overlay switches a knob off with null (the DEM overlay drops box and grid)."""
+    base = config.load("clusters-dem")
+    cfg = config.validate(
+        config.merge(base, config.load_yaml(ROOT / "bench" / "tradeoff-dem-knobs.yaml"))
+    )
+    kinds = tradeoff.variants(cfg)
+    assert set(kinds) == {"mppic", "few_snapshots", "seeds", "recomputed"}
+    assert kinds["mppic"] == "run" and kinds["few_snapshots"] == "subset"
+    full = tradeoff.variants(config.validate(base))
+    assert {"soft", "small_box", "coarse_grid"} <= set(full)  # on without the overlay
+    cfg["tradeoff"]["knobs"]["box_factor"] = "small"
+    with pytest.raises(config.ConfigError, match="box_factor"):
+        config.validate(cfg)
+
+
 def test_kinds_and_bad_variants():
     assert tradeoff.kind_of({"analysis": {"mapping": "trilinear"}}) == "filter"
     assert tradeoff.kind_of({"schedule": {"snapshots": 2}}) == "subset"

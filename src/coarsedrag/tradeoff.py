@@ -79,8 +79,11 @@ def _widest(cfg: Mapping[str, Any], size_dp: Sequence[float], cell_dp: float) ->
 
 
 def derived_variants(cfg: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
-    """The knob variants of ``tradeoff.knobs``, derived from ``cfg`` so each fits the scene."""
-    knobs = cfg.get("tradeoff", {}).get("knobs", {})
+    """The knob variants of ``tradeoff.knobs``, derived from ``cfg`` so each fits the scene.
+
+    A knob set to ``null`` (None) is off: an overlay can drop a costly variant, e.g. the
+    coarse grid of a DEM scene whose cost is in its collisions, not its cells."""
+    knobs = {k: v for k, v in cfg.get("tradeoff", {}).get("knobs", {}).items() if v is not None}
     dom, ana, sched = cfg["domain"], cfg["analysis"], cfg["schedule"]
     cell, size = float(dom["cell_dp"]), [float(e) for e in dom["size_dp"]]
     out: dict[str, dict[str, Any]] = {}
