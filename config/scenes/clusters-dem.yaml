@@ -25,6 +25,7 @@ backend: dpmfoam
 solver:
   tasks: 2
   cfl: 0.15
+  mppic: {p_solid: 0.1}  # the MP-PIC twin (tradeoff backend knob) = clusters-small's models
 analysis:
   filter_cells: [1, 3, 5, 7]
   parcel_sizes: [1, 8, 27]
