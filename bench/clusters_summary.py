@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import shutil
 import sys
 from pathlib import Path
@@ -23,30 +24,60 @@ import pandas as pd
 from coarsedrag import correlations
 
 
-def step_cost(res: Path, case: str) -> None:
-    """Median CPU-s per fluid step (the solver's ExecutionTime) per 5 tau_p of the run."""
+def step_cost(res: Path, case: str, window: float = 5.0) -> None:
+    """Per ``window`` tau_p of the run, from the solver's log: the median CPU-s per fluid step
+    (ExecutionTime) and, for DPMFoam, the median number of collision sub-cycles per fluid step
+    it printed ("N move-collide subCycles": it sizes them by its fastest particle) beside the
+    plan's, and the particles' rms speed over the Wen & Yu v_t (from the cloud's linear
+    kinetic energy)."""
     import re
 
     import numpy as np
 
-    from coarsedrag import config
+    from coarsedrag import config, physics
+    from coarsedrag.cases.plan import plan_case
 
     cfg = config.validate(config.load(res.name))
-    tau = config.case_by_name(cfg, case).tau_p
+    c = config.case_by_name(cfg, case)
+    tau = c.tau_p
+    v_t = physics.wen_yu_terminal_velocity(c.d_p, 0.0, c.material)
+    planned = plan_case(c, cfg).collision_substeps
+    step_re = re.compile(
+        r"^Time = ([0-9.eE+-]+)$(.*?)^ExecutionTime = ([0-9.eE+-]+) s", re.M | re.S
+    )
+    sub_re = re.compile(r"^\s*(\d+) move-collide subCycles", re.M)
+    ke_re = re.compile(
+        r"Current mass in system\s*=\s*(\S+).*?Linear kinetic energy\s*=\s*(\S+)", re.S
+    )
     for log in sorted((res / "logs" / "simulate").glob(f"{case}.chunk*.log")):
-        text = log.read_text()
-        rows = re.findall(r"^Time = ([0-9.eE+-]+)$.*?^ExecutionTime = ([0-9.eE+-]+) s", text,
-                          re.M | re.S)  # fmt: skip
+        rows = step_re.findall(log.read_text())
         if len(rows) < 3:
             continue
-        t, e = np.array(rows, dtype=float).T
-        edges = np.arange(0, t.max() / tau + 5, 5)
+        t = np.array([float(r[0]) for r in rows])
+        e = np.array([float(r[2]) for r in rows])
+        sub = np.array([float(m.group(1)) if (m := sub_re.search(r[1])) else np.nan for r in rows])
+        rms = np.array(
+            [
+                math.sqrt(2 * float(m.group(2)) / float(m.group(1))) / v_t
+                if (m := ke_re.search(r[1])) and float(m.group(1)) > 0
+                else np.nan
+                for r in rows
+            ]
+        )
+        edges = np.arange(0, t.max() / tau + window, window)
         parts = []
         for a, b in zip(edges[:-1], edges[1:], strict=False):
             idx = np.flatnonzero((t >= a * tau) & (t < b * tau))
             if idx.size > 2:
-                parts.append(f"{a:g}-{b:g} tau_p: {np.median(np.diff(e[idx])):.2f}")
-        print(f"CPU-s per fluid step ({log.name}): " + ", ".join(parts))
+                part = f"{a:g}-{b:g} tau_p: {np.median(np.diff(e[idx])):.2f}"
+                if np.isfinite(sub[idx]).any():
+                    part += f" ({np.nanmedian(sub[idx]):.0f} sub-cycles"
+                    part += f", rms speed {np.nanmedian(rms[idx]):.2f} v_t)"
+                parts.append(part)
+        head = f"CPU-s per fluid step ({log.name}"
+        if np.isfinite(sub).any():
+            head += f"; the plan's sub-cycles: {planned}"
+        print(head + "): " + ", ".join(parts))
 
 
 def solver_cost(res: Path, case: str) -> list[Path]:
@@ -74,6 +105,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results", type=Path, nargs="?", default=Path("results/clusters"))
     ap.add_argument("--copy", type=Path, default=None)
+    ap.add_argument("--window-tau", type=float, default=5.0, help="step-cost window [tau_p]")
     args = ap.parse_args()
     res = args.results
     scene = res.name
@@ -100,7 +132,7 @@ def main() -> int:
                   f"{h['correlation_length_cells']:.2f}  {struct}  {h['slip_over_wen_yu']:.2f}  "
                   f"{h['pinned_to_jump']}")  # fmt: skip
         print(f"largest Courant number printed: {info.get('courant_max')}")
-        step_cost(res, info["case"])
+        step_cost(res, info["case"], args.window_tau)
         benchmarks += solver_cost(res, info["case"])
     corr = pd.read_csv(res / "analysis" / "corrections.csv")
     base = pd.read_csv(res / "analysis" / "baseline.csv")
