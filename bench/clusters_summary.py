@@ -101,6 +101,26 @@ def solver_cost(res: Path, case: str) -> list[Path]:
     return files
 
 
+def variant_heterogeneity(res: Path) -> None:
+    """The heterogeneity of each ``run`` variant of the scene's tradeoff (e.g. the MP-PIC twin
+    of a DEM scene), from its own snapshots: the same measures as the case check's."""
+    from coarsedrag import snapshot, structure
+
+    for path in sorted((res / "tradeoff").glob("*/snapshots.json")):
+        info = json.loads(path.read_text())
+        if info.get("failed") or not info.get("snapshots"):
+            continue
+        print(f"== tradeoff variant {path.parent.name}: heterogeneity of its snapshots")
+        for snap_path in info["snapshots"]:
+            h = structure.heterogeneity(snapshot.read(snap_path))
+            filt = " ".join(f"{f['width']}:{f['ratio']:.2f}" for f in h["filtered"])
+            print(f"{Path(snap_path).parent.name}/{Path(snap_path).name} {h['time']:.4g} s  "
+                  f"{h['phi_std'] / h['phi_std_poisson']:.2f}  {filt}  "
+                  f"{h['correlation_length_cells']:.2f}  "
+                  f"{h['structure_lateral_cells']:.2f}/{h['structure_vertical_cells']:.2f}  "
+                  f"{h['slip_over_wen_yu']:.2f}  {h['pinned_to_jump']}")  # fmt: skip
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results", type=Path, nargs="?", default=Path("results/clusters"))
@@ -134,6 +154,7 @@ def main() -> int:
         print(f"largest Courant number printed: {info.get('courant_max')}")
         step_cost(res, info["case"], args.window_tau)
         benchmarks += solver_cost(res, info["case"])
+    variant_heterogeneity(res)
     corr = pd.read_csv(res / "analysis" / "corrections.csv")
     base = pd.read_csv(res / "analysis" / "baseline.csv")
     for form in ("B", "A"):
