@@ -3,11 +3,11 @@
 # contacts instead of MP-PIC's particle stress, so that the DEM-against-MP-PIC trade is measured
 # where clusters exist (`snakemake tradeoff` on it: the backend knob runs its MP-PIC twin).
 # 7 tau_p of warm-up and 3 snapshots 1 tau_p apart (10 tau_p in all), fewer than the paper's
-# 10 + 20: a first attempt at 10 + 10 measured 8.5 min of wall time per tau_p while homogeneous
-# and 11.8 once clustering (2 ranks, E = 1 MPa, 12 steps per contact), i.e. ~4 h, more than one
-# sitting; the MP-PIC twin's slip saturates by ~5 tau_p (bench/figures/clusters-small_*_checks.png),
-# and the per-case check shows whether DEM's has. `coarsedrag cost clusters-dem` prints the
-# model's figure (linear in particles: it knows nothing of the rise with clustering). It runs in
+# 10 + 20, so that it fits one 3 h sitting: it took 7928 s wall on 2 ranks, 9.9 min per tau_p
+# over the first 3 tau_p and ~15 once clustering (E = 1 MPa, 12 steps per contact; DPMFoam's
+# collision sub-cycles rise with its fastest particle). Its slip saturates by ~7 tau_p, its
+# filtered heterogeneity had not by 10 (README). `coarsedrag cost clusters-dem` says 1.35 h
+# (linear in particles: it knows nothing of the rise with clustering). It runs in
 # restart chunks of under half an hour (cost.max_runtime_h), so that a stopped session loses at
 # most one chunk's progress since its last written time.
 scene: clusters-dem
