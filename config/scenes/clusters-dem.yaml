@@ -8,7 +8,7 @@
 # collision sub-cycles rise with its fastest particle). Its slip saturates by ~7 tau_p, its
 # filtered heterogeneity had not by 10 (README). `coarsedrag cost clusters-dem` says 1.35 h
 # (linear in particles: it knows nothing of the rise with clustering). It runs in
-# restart chunks of under half an hour (cost.max_runtime_h), so that a stopped session loses at
+# restart chunks planned at under half an hour (cost.max_runtime_h), so that a stopped session loses at
 # most one chunk's progress since its last written time.
 scene: clusters-dem
 purpose: demo
