@@ -101,6 +101,21 @@ def solver_cost(res: Path, case: str) -> list[Path]:
     return files
 
 
+def heterogeneity_row(h: dict) -> str:
+    """One snapshot's heterogeneity (a case check's entry) as a line of the printed table."""
+    filt = " ".join(f"{f['width']}:{f['ratio']:.2f}" for f in h["filtered"])
+    struct = (
+        "/".join(
+            f"{h.get(k, float('nan')):.2f}"
+            for k in ("structure_lateral_cells", "structure_vertical_cells")
+        )
+        + f"/{h.get('structure_extent_cells', float('nan')):.0f}"
+    )
+    return (f"{h['time']:.4g} s  {h['phi_std'] / h['phi_std_poisson']:.2f}  {filt}  "
+            f"{h['correlation_length_cells']:.2f}  {struct}  {h['slip_over_wen_yu']:.2f}  "
+            f"{h['pinned_to_jump']}")  # fmt: skip
+
+
 def variant_heterogeneity(res: Path) -> None:
     """The heterogeneity of each ``run`` variant of the scene's tradeoff (e.g. the MP-PIC twin
     of a DEM scene), from its own snapshots: the same measures as the case check's."""
@@ -112,13 +127,7 @@ def variant_heterogeneity(res: Path) -> None:
             continue
         print(f"== tradeoff variant {path.parent.name}: heterogeneity of its snapshots")
         for snap_path in info["snapshots"]:
-            h = structure.heterogeneity(snapshot.read(snap_path))
-            filt = " ".join(f"{f['width']}:{f['ratio']:.2f}" for f in h["filtered"])
-            print(f"{Path(snap_path).parent.name}/{Path(snap_path).name} {h['time']:.4g} s  "
-                  f"{h['phi_std'] / h['phi_std_poisson']:.2f}  {filt}  "
-                  f"{h['correlation_length_cells']:.2f}  "
-                  f"{h['structure_lateral_cells']:.2f}/{h['structure_vertical_cells']:.2f}  "
-                  f"{h['slip_over_wen_yu']:.2f}  {h['pinned_to_jump']}")  # fmt: skip
+            print(heterogeneity_row(structure.heterogeneity(snapshot.read(snap_path))))
 
 
 def main() -> int:
@@ -140,17 +149,7 @@ def main() -> int:
             "structure across/along/extent (noise removed, cells)  slip/WY  pinned"
         )
         for h in info["heterogeneity"]:
-            filt = " ".join(f"{f['width']}:{f['ratio']:.2f}" for f in h["filtered"])
-            struct = (
-                "/".join(
-                    f"{h.get(k, float('nan')):.2f}"
-                    for k in ("structure_lateral_cells", "structure_vertical_cells")
-                )
-                + f"/{h.get('structure_extent_cells', float('nan')):.0f}"
-            )
-            print(f"{h['time']:.4g} s  {h['phi_std'] / h['phi_std_poisson']:.2f}  {filt}  "
-                  f"{h['correlation_length_cells']:.2f}  {struct}  {h['slip_over_wen_yu']:.2f}  "
-                  f"{h['pinned_to_jump']}")  # fmt: skip
+            print(heterogeneity_row(h))
         print(f"largest Courant number printed: {info.get('courant_max')}")
         step_cost(res, info["case"], args.window_tau)
         benchmarks += solver_cost(res, info["case"])
