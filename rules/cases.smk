@@ -7,6 +7,8 @@ rule generate_case:
         f"{RES}/benchmarks/cases/{{case}}.tsv"
     conda:
         "../envs/solver.yaml"
+    params:
+        setup=case_setup,
     script:
         "../scripts/generate_case.py"
 

@@ -117,6 +117,17 @@ def get_final_outputs():
     return [f"{RES}/report.html", *CLOSURE, *BEYOND, *get_case_tables()]
 
 
+def case_setup(wildcards):
+    """What a case template is made from, so that a changed schedule, domain or solver
+    setting regenerates it (the run directory then resumes or refuses: runner.prepare).
+    """
+    import json
+
+    keys = ("material", "domain", "schedule", "backend", "solver")
+    setup = {k: config[k] for k in keys} | {"case": repr(CASES[wildcards.case])}
+    return json.dumps(setup, sort_keys=True, default=str)
+
+
 def get_rundir(wildcards):
     return f"{RES}/runs/{wildcards.case}"
 

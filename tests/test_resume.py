@@ -320,3 +320,39 @@ def test_a_setting_added_later_with_a_null_default_does_not_block_a_resume(tmp_p
     (template / "coarsedrag.json").write_text(json.dumps({**meta, "max_courant": 0.5}))
     with pytest.raises(runner.SolverError, match=r"differing: max_courant"):
         runner.prepare(template, rundir, io.StringIO(), mesh=False)
+
+
+def test_a_longer_schedule_resumes_the_run_and_one_it_passed_is_refused(tmp_path):
+    """More snapshots (a longer warm-up) than the run was started with: the run directory
+    resumes under the new schedule (its old metadata kept beside); a schedule with a
+    snapshot the run passed without writing is refused, naming the time; any other
+    difference still is."""
+    import io
+
+    template, rundir = tmp_path / "template", tmp_path / "run"
+    template.mkdir()
+    for t in ("0", "0.1", "0.2", "0.3"):
+        (rundir / t).mkdir(parents=True)
+        for name in runner.FIELDS:
+            (rundir / t / name).write_bytes(b"x\n" + runner.FOOTER + b"\n")
+    old = {"case": "d50_phi0.100", "dt": 0.01, "snapshot_times": [0.2, 0.3], "warmup_end": 0.1}
+    (rundir / "coarsedrag.json").write_text(json.dumps({**old, "plan": ["old"]}))
+    longer = {**old, "snapshot_times": [0.3, 0.4, 0.5], "warmup_end": 0.2, "plan": ["new"]}
+    (template / "coarsedrag.json").write_text(json.dumps(longer))
+    log = io.StringIO()
+    assert runner.prepare(template, rundir, log)["snapshot_times"] == [0.3, 0.4, 0.5]
+    assert json.loads((rundir / "coarsedrag.json").read_text()) == longer
+    assert json.loads((rundir / "coarsedrag.json.1").read_text())["plan"] == ["old"]
+    assert "schedule changed: snapshots 2 -> 3, end 0.3 -> 0.5 s; resuming from t = 0.3" in (
+        log.getvalue()
+    )
+    runner.prepare(template, rundir, io.StringIO())  # now the same: nothing to do
+    assert not (rundir / "coarsedrag.json.2").exists()
+    passed = {**longer, "snapshot_times": [0.25, 0.35]}
+    (template / "coarsedrag.json").write_text(json.dumps(passed))
+    with pytest.raises(runner.SolverError, match=r"snapshots at t = 0\.25 s, which the run"):
+        runner.prepare(template, rundir, io.StringIO())
+    assert json.loads((rundir / "coarsedrag.json").read_text()) == longer  # untouched
+    (template / "coarsedrag.json").write_text(json.dumps({**longer, "dt": 0.02}))
+    with pytest.raises(runner.SolverError, match=r"differing: dt"):
+        runner.prepare(template, rundir, io.StringIO())

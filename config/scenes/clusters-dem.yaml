@@ -18,9 +18,9 @@ domain:
   size_dp: [24, 24, 96]
   cell_dp: 3
 schedule:
-  warmup_tau: 7
+  warmup_tau: 10
   snapshot_every_tau: 1
-  snapshots: 3
+  snapshots: 7
 backend: dpmfoam
 solver:
   tasks: 2

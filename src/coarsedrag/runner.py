@@ -160,6 +160,45 @@ def drop_incomplete_times(rundir: Path, log: TextIO, fields: Sequence[str] = FIE
                 _set_aside(d, rundir, log)
 
 
+# what a longer (or shorter) schedule changes in a case's metadata: a run directory that
+# differs from its template only in these resumes under the new schedule (``_reschedule``)
+SCHEDULE_KEYS = frozenset({"snapshot_times", "snapshot_steps", "warmup_end", "plan"})
+
+
+def _reschedule(old: dict, new: dict, foam: Path, log: TextIO) -> None:
+    """Accept a new schedule for a run directory (more snapshots, a longer warm-up): every
+    snapshot time of the new schedule that the run has already passed must be among its
+    written times (it cannot be written afterwards); the old metadata is kept beside."""
+    written = [t for t, _ in openfoam.time_directories(foam)]
+    if (foam / "processor0").is_dir():  # a decomposed run may be ahead of its reconstruction
+        written = sorted(
+            {*written, *(t for t, _ in openfoam.time_directories(foam / "processor0"))}
+        )
+    latest, dt = written[-1], float(new["dt"])
+    passed = [t for t in new["snapshot_times"] if t < latest - 0.5 * dt]
+    lost = [t for t in passed if not any(abs(t - w) <= 0.5 * dt for w in written)]
+    rundir = foam.parent if foam.name == "CFD" else foam
+    if lost:
+        raise SolverError(
+            f"{rundir}: the new schedule puts snapshots at t = "
+            f"{', '.join(f'{t:.6g}' for t in lost)} s, which the run (now at "
+            f"t = {latest:.6g} s) passed without writing; "
+            "refusing to resume under it. Keep the old schedule, or move the run directory "
+            "away to start afresh."
+        )
+    k = 1
+    while (rundir / f"coarsedrag.json.{k}").exists():
+        k += 1
+    os.replace(rundir / "coarsedrag.json", rundir / f"coarsedrag.json.{k}")
+    (rundir / "coarsedrag.json").write_text(json.dumps(new, indent=2))
+    log.write(
+        f"schedule changed: snapshots {len(old['snapshot_times'])} -> "
+        f"{len(new['snapshot_times'])}, end {old['snapshot_times'][-1]:.6g} -> "
+        f"{new['snapshot_times'][-1]:.6g} s; resuming "
+        f"from t = {latest:.6g} s (old metadata kept as coarsedrag.json.{k})\n"
+    )
+
+
 def prepare(template: Path, rundir: Path, log: TextIO, mesh: bool = True) -> dict[str, object]:
     """Copy the template into ``rundir`` (first run) or check it matches (resume)."""
     meta = json.loads((template / "coarsedrag.json").read_text())
@@ -168,6 +207,12 @@ def prepare(template: Path, rundir: Path, log: TextIO, mesh: bool = True) -> dic
         # a key one side lacks counts as null: a setting added later with a null default
         # (solver.max_courant) does not make an older run directory a different set-up
         differ = sorted(k for k in old.keys() | meta.keys() if old.get(k) != meta.get(k))
+        if differ and set(differ) <= SCHEDULE_KEYS:
+            drop_incomplete_times(
+                rundir if mesh else rundir / "CFD", log, FIELDS if mesh else CFDEM_FIELDS
+            )
+            _reschedule(old, meta, rundir if mesh else rundir / "CFD", log)
+            differ = []
         if differ:
             raise SolverError(
                 f"{rundir} holds a run of a different case set-up than {template} (differing: "
