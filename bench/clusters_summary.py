@@ -41,7 +41,7 @@ def step_cost(res: Path, case: str, window: float = 5.0) -> None:
     c = config.case_by_name(cfg, case)
     tau = c.tau_p
     v_t = physics.wen_yu_terminal_velocity(c.d_p, 0.0, c.material)
-    planned = plan_case(c, cfg).collision_substeps
+    planned = plan_case(c, cfg).foam_subcycles  # DPMFoam's own count at the impact speed
     step_re = re.compile(
         r"^Time = ([0-9.eE+-]+)$(.*?)^ExecutionTime = ([0-9.eE+-]+) s", re.M | re.S
     )

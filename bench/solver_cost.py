@@ -24,6 +24,7 @@ from pathlib import Path
 from coarsedrag import config, cost, packing, runner
 from coarsedrag.cases import dpmfoam, plan
 
+SUB = re.compile(r"^\s*(\d+) move-collide subCycles", re.M)
 STEP = re.compile(r"^ExecutionTime = ([0-9.eE+-]+) s\s+ClockTime = ([0-9.eE+-]+) s", re.M)
 
 
@@ -57,7 +58,10 @@ def run(cfg: dict, case, steps: int, collisions: bool, x, tmp: Path, name: str) 
     (cpu0, wall0), (cpu1, wall1) = times[0], times[-1]
     n = len(times) - 1
     per_cpu = (cpu1 - cpu0) / n
-    substeps = p.collision_substeps if collisions else 1
+    # DPMFoam prints its own collision sub-cycles each step ("N move-collide subCycles"):
+    # sized by its fastest particle, fewer than the plan's count in a run started from rest
+    subs = [int(k) for k in SUB.findall(log.read_text())] if collisions else []
+    substeps = sum(subs[1:]) / len(subs[1:]) if len(subs) > 1 else 1.0
     par = c["cost"]
     predicted = cost.particle_step_s(par, c["backend"]) * case.n_particles * substeps + par[
         "cfd_cell_step_s"
@@ -66,6 +70,7 @@ def run(cfg: dict, case, steps: int, collisions: bool, x, tmp: Path, name: str) 
         "solver": name,
         "steps": len(times),
         "substeps": substeps,
+        "planned_substeps": p.foam_subcycles if collisions else 1,
         "total_wall": total,
         # set-up, meshing and start-up: the run's wall time less its steps' wall time
         "startup_wall": total - len(times) * (wall1 - wall0) / n,
@@ -98,15 +103,16 @@ def main() -> None:
         ):
             rows.append(run(cfg, case, steps, collisions, x, Path(tmp), name))
     print(
-        "| solver | fluid steps (substeps each) | run_case wall | set-up + start-up wall | "
-        "CPU-s per fluid step | wall-s per fluid step | CPU-s per particle-step | "
-        "CPU-s per particle per simulated s | cost model per fluid step |"
+        "| solver | fluid steps (mean collision sub-cycles each) | run_case wall | "
+        "set-up + start-up wall | CPU-s per fluid step | wall-s per fluid step | "
+        "CPU-s per particle-step | CPU-s per particle per simulated s | cost model per fluid step |"
     )
     print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         ratio = r["step_cpu"] / r["predicted_step"]
         print(
-            f"| {r['solver']} | {r['steps']} ({r['substeps']}) | {r['total_wall']:.1f} s | "
+            f"| {r['solver']} | {r['steps']} ({r['substeps']:.4g}; plan "
+            f"{r['planned_substeps']}) | {r['total_wall']:.1f} s | "
             f"{r['startup_wall']:.1f} s | {r['step_cpu']:.4g} | {r['step_wall']:.4g} | "
             f"{r['per_particle_step']:.3g} | {r['per_particle_sim_s']:.3g} | "
             f"{r['predicted_step']:.4g} (measured / model {ratio:.2f}) |"

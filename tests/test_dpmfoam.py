@@ -129,9 +129,53 @@ def test_dpmfoam_runs_and_converts(tmp_path, smoke):
     report = runner.momentum_summary(tmp_path / "run")
     j = int(np.argmin(abs(np.asarray(report["t"]) - snap.time)))
     assert report["slip_z"][j] == pytest.approx(snap.mean_slip()[2], rel=1e-5)
+    # DPMFoam's collision sub-cycles of the step after each written time are OpenFOAM's
+    # pair-model count at that time's fastest particle (|U| + |omega| d/2), exactly
+    _check_subcycles(tmp_path / "run", tmp_path / "log.txt", case, p, cfg)
     # rerunning a finished run does nothing and loses nothing
     again = runner.run_case(tmpl, tmp_path / "run", tmp_path / "log.txt")
     assert again["written"] == summary["written"]
+
+
+def _check_subcycles(run, log, case, p, cfg) -> None:
+    import re
+
+    text = log.read_text()
+    blocks = re.split(r"(?m)^Time = ", text)[1:]
+    steps = {}
+    for b in blocks:
+        m = re.search(r"(?m)^\s*(\d+) move-collide subCycles", b)
+        steps[float(b.split(None, 1)[0])] = int(m.group(1)) if m else 1
+    times = sorted(steps)
+    written = [t for t, _ in openfoam.time_directories(run) if 0 < t < times[-1]]
+    assert written
+    res = cfg["solver"]["collision_resolution_steps"]
+    seen = []
+    for t in written:
+        base = run / openfoam.nearest_time(run, t, 1e-9).name / "lagrangian" / openfoam.CLOUD
+
+        def vec(name, base=base):
+            text = openfoam._body(base / name)
+            m = re.search(r"\n(\d+)\{([^}]*)\}", text)  # uniform: N{(x y z)}
+            if m:
+                one = openfoam._numbers(m.group(2), base / name)
+                return np.broadcast_to(one, (int(m.group(1)), 3))
+            k, blk = openfoam._list_block(text, base / name)
+            return openfoam._numbers(blk, base / name).reshape(k, 3)
+
+        inertia = 0.1 * physics.particle_mass(case.d_p, case.material.rho_p) * case.d_p**2
+        omega = np.linalg.norm(vec("angularMomentum"), axis=1) / inertia
+        fastest = float((np.linalg.norm(vec("U"), axis=1) + omega * case.d_p / 2).max())
+        after = min(times, key=lambda s: abs(s - (t + p.dt)))
+        expected = physics.openfoam_subcycles(case.d_p, case.material, p.dt, fastest, res)
+        seen.append((steps[after], expected))
+    assert all(a == b for a, b in seen), seen
+    assert max(a for a, _ in seen) > 1  # the count is exercised, not the 1 of a cloud at rest
+    # at the plan's impact speed the same formula gives the plan's DPMFoam count
+    u_ref = cfg["solver"]["impact_speed_vt"] * physics.wen_yu_terminal_velocity(
+        case.d_p, 0.0, case.material
+    )
+    assert p.foam_subcycles == physics.openfoam_subcycles(case.d_p, case.material, p.dt, u_ref, res)
 
 
 def test_two_ranks_give_the_serial_solution(tmp_path, smoke):

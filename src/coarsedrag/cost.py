@@ -9,8 +9,10 @@ dem_particle_step_s`` for the coupled CFDEMcoupling code, calibrated on the pape
 ``bench/solver_cost.py`` and the clusters scenes), ``c_cfd`` core-seconds per cell per
 fluid step (``bench/cost_model.py``); all in the configuration's ``cost`` section so a
 site can put its own figures there. DEM steps are the collision-resolving
-steps of the plan (``cases.cfdem.dem_steps``); for the OpenFOAM backends DPMFoam sub-cycles
-the collisions the same way and MPPICFoam takes one particle step per fluid step.
+steps of the plan (``cases.cfdem.dem_steps``) for CFDEM; for DPMFoam the sub-cycles it counts
+itself once its fastest particle moves at the plan's impact speed (``Plan.foam_subcycles``,
+``physics.openfoam_subcycles``: what a clustered run reaches); MPPICFoam takes one
+particle step per fluid step.
 
 A run longer than the queue's wall limit (``cost.max_runtime_h``, with the ``safety``
 factor) is split into restart chunks that each end on a snapshot time; the workflow runs
@@ -69,7 +71,7 @@ def estimate(case: Case, cfg: Mapping[str, Any], plan: Plan) -> Estimate:
     par = {k: float(v) for k, v in cfg["cost"].items()}
     backend = str(cfg["backend"])
     tasks = int(cfg["solver"]["tasks"])
-    per_step = 1 if backend == "mppic" else plan.collision_substeps
+    per_step = {"mppic": 1, "dpmfoam": plan.foam_subcycles}.get(backend, plan.collision_substeps)
     cfd_steps = plan.total_steps
     dem_steps = cfd_steps * per_step
     cells = math.prod(case.shape)

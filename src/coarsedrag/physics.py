@@ -202,6 +202,23 @@ def hertz_contact_time(d_p: float, mat: Material, impact_speed: float) -> float:
     return 2.868 * (m_star**2 / (r_star * y_star**2 * impact_speed)) ** 0.2
 
 
+def openfoam_subcycles(
+    d_p: float, mat: Material, dt: float, fastest: float, resolution_steps: float
+) -> int:
+    """Collision sub-cycles DPMFoam takes in a fluid step ``dt`` when its fastest particle
+    moves at ``fastest`` (|U| + |omega| d/2) [m/s]: OpenFOAM's PairSpringSliderDashpot::
+    nSubCycles, ceil(dt / t_min) with t_min = 5.429675 R (rho / (Y* sqrt(2 U)))^0.4 / steps,
+    R = d_p/4 (the pair's effective radius) and 2 U the worst-case relative speed. Its
+    contact time is 1.87x shorter than ``hertz_contact_time`` at the same speed, so it takes
+    about twice the sub-cycles a Hertz estimate would; its wall model (R = d_p/2, U) fewer.
+    """
+    if fastest <= 0.0:
+        return 1
+    y_star = effective_modulus(mat.young, mat.poisson)
+    t_min = 5.429675 * (d_p / 4.0) * (mat.rho_p / (y_star * math.sqrt(2.0 * fastest))) ** 0.4
+    return max(1, math.ceil(dt / (t_min / resolution_steps)))
+
+
 def tsuji_restitution(alpha: float) -> float:
     """Coefficient of restitution of OpenFOAM's pairSpringSliderDashpot for damping ``alpha``.
 

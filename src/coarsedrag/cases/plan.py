@@ -6,8 +6,11 @@
   of the particle relaxation time in the densest expected packing; then shrunk so that a
   whole number of steps fits one snapshot interval.
 * Collisions: the Hertz contact time at the expected impact speed, resolved by
-  ``collision_resolution_steps`` sub-steps (DPMFoam sub-cycles adaptively; the plan
-  reports the expected number of sub-cycles per fluid step).
+  ``collision_resolution_steps`` sub-steps (CFDEM's DEM step). DPMFoam sub-cycles
+  adaptively by its own, more conservative formula at its fastest particle
+  (``physics.openfoam_subcycles``); the plan counts those at the expected impact speed,
+  which the fastest particle of a clustered run reaches (``foam_subcycles``, the cost
+  model's DPMFoam collision steps).
 * Schedule: the warm-up is rounded up to whole snapshot intervals; snapshot k
   (1-based) is written at step ``(warmup_intervals + k) * steps_per_snapshot``. Before
   that, ``baseline_snapshots`` early ones (every ``baseline_every`` steps, up to
@@ -41,6 +44,7 @@ class Plan:
     reasons: tuple[str, ...]
     baseline_every: int = 0  # steps between baseline snapshots (0: none)
     baseline_count: int = 0
+    foam_subcycles: int = 1  # DPMFoam's own collision sub-cycles per fluid step at U
 
     @property
     def baseline_steps(self) -> list[int]:
@@ -120,13 +124,19 @@ def plan_case(case: Case, cfg: Mapping[str, Any], *, dt: float | None = None) ->
     t_c = physics.hertz_contact_time(case.d_p, mat, u_ref)
     dt_c = t_c / solver["collision_resolution_steps"]
     warm = math.ceil(sched["warmup_tau"] / sched["snapshot_every_tau"] - 1e-9)
+    foam = physics.openfoam_subcycles(
+        case.d_p, mat, dt, u_ref, solver["collision_resolution_steps"]
+    )
     reasons.append(
         f"Hertz contact time at {u_ref:.3g} m/s: {t_c:.3g} s; collision sub-step "
         f"{dt_c:.3g} s ({solver['collision_resolution_steps']} per contact), about "
-        f"{max(1, math.ceil(dt / dt_c * (1.0 - 1e-12)))} sub-cycles per fluid step"
+        f"{max(1, math.ceil(dt / dt_c * (1.0 - 1e-12)))} sub-cycles per fluid step; DPMFoam "
+        f"counts its own: {foam} once its fastest particle moves at {u_ref:.3g} m/s"
     )
     every, count = _baseline(sched, case.tau_p, dt, warm * steps)
-    plan = Plan(dt, steps, warm, int(sched["snapshots"]), t_c, dt_c, tuple(reasons), every, count)
+    plan = Plan(
+        dt, steps, warm, int(sched["snapshots"]), t_c, dt_c, tuple(reasons), every, count, foam
+    )
     plan = Plan(**{**plan.__dict__, "reasons": (*reasons, _schedule_line(plan))})
     return plan
 
