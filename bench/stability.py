@@ -7,11 +7,15 @@ MPPICFoam, then taken through conversion, filtering, analysis and the figures.
 
 Each corner is the smoke box (12 x 12 x 24 d_p, 3 d_p cells) on one rank, LIGGGHTS packing,
 four snapshots evenly spaced over the run. Asserted per corner (a failure is printed in the
-table and makes the exit status 1): no NaN or inf anywhere (gas fields, particles, every
-analysis table, every figure's data), no lost particle, every particle in the box, particle
+table and makes the exit status 1): no NaN or inf in the gas fields and particles, no inf
+in any analysis table or summary and no NaN in any figure's data (``checks.
+nonfinite_outputs``: an empty bin is an empty field in the analysis tables), no lost particle, every particle in the box, particle
 and gas speeds below 10 v_t, the domain-mean slip bounded (below 10 v_t), the largest
 Courant number the solver printed below 1. Prints a Markdown table (the README shows it).
-The CI version is ``tests/test_extremes.py`` (shorter runs, the same NaN checks).
+The CI version is ``tests/test_extremes.py`` (shorter runs, DPMFoam only, the same
+``nonfinite_outputs`` check, which ``test_nonfinite_outputs_are_found`` shows can fail).
+Momentum is bounded through the speeds and the mean slip; the mixture-momentum balance is
+the per-case check's (``checks.py``), not this suite's.
 """
 
 from __future__ import annotations
@@ -25,9 +29,8 @@ import traceback
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
-from coarsedrag import config, physics, runner, snapshot, stages
+from coarsedrag import checks, config, physics, runner, snapshot, stages
 from coarsedrag.cases import dpmfoam, plan
 
 
@@ -51,24 +54,6 @@ def corner_config(d_p: float, phi: float, backend: str, max_steps: int) -> dict:
         "baseline_snapshots": 0,
     }
     return config.validate(cfg)
-
-
-def finite_csvs(directory: Path) -> list[str]:
-    """Names of the CSVs under ``directory`` with a non-finite number in a numeric column
-    (bins with no sample are written as empty fields in the analysis tables, which are
-    allowed there; figure data must be finite throughout)."""
-    bad = []
-    for csv in sorted(directory.rglob("*.csv")):
-        if csv.stat().st_size <= 1:
-            continue
-        data = pd.read_csv(csv)
-        numeric = data.select_dtypes("number")
-        values = numeric.to_numpy(float)
-        if np.isinf(values).any():
-            bad.append(f"{csv.name}: inf")
-        if "figures" in csv.parts and np.isnan(values).any():
-            bad.append(f"{csv.name}: NaN in drawn data")
-    return bad
 
 
 def run_corner(d_p: float, phi: float, backend: str, max_steps: int, work: Path) -> dict:
@@ -115,7 +100,7 @@ def run_corner(d_p: float, phi: float, backend: str, max_steps: int, work: Path)
             problems.append("speeds above 10 v_t")
         stages.analyse({case.name: paths}, cfg, work / "analysis", work / "summary.json", n_boot=50)
         stages.figures(work / "analysis", cfg, work / "figures")
-        problems += finite_csvs(work)
+        problems += checks.nonfinite_outputs(work)
     except Exception as exc:  # a corner that dies is a result, not the end of the suite
         problems.append(f"{type(exc).__name__}: {str(exc).splitlines()[0][:120]}")
         traceback.print_exc(file=sys.stderr)

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from coarsedrag import binning, config, filtering, physics, plotting, snapshot, stages
+from coarsedrag import binning, checks, config, filtering, physics, plotting, snapshot, stages
 from coarsedrag.cases import dpmfoam, plan
 
 from .conftest import needs_openfoam, random_snapshot
@@ -154,15 +154,37 @@ def test_corners_run_clean_through_the_analysis(tmp_path, d_p, phi):
     )
     assert summary["corrections"], "no populated bin at all"
     figs = stages.figures(tmp_path / "analysis", cfg, tmp_path / "figures")
-    assert figs
-    for fig in figs:
-        csv = fig.with_suffix(".csv")
-        if csv.stat().st_size > 1:
-            data = pd.read_csv(csv)
-            for col in ("ratio", "intercept"):
-                if col in data:
-                    values = pd.to_numeric(data[col], errors="coerce")
-                    assert np.isfinite(values).all(), (fig, col)  # no NaN, no inf drawn
+    assert figs and all(f.with_suffix(".csv").exists() for f in figs)
+    # no inf in any table, summary or figure data, no NaN in what was drawn (the check
+    # the stability suite runs; test_nonfinite_outputs_are_found shows it can fail)
+    assert checks.nonfinite_outputs(tmp_path) == []
+
+
+def test_nonfinite_outputs_are_found(tmp_path):
+    """The NaN/inf check of the corner runs and bench/stability.py: clean outputs pass; an
+    injected NaN in a figure's data, an inf abscissa (Fig. 7's old one-cell filter), an inf
+    in an analysis table or a summary are each reported by file; an empty analysis bin
+    (NaN outside the figures) is allowed."""
+    (tmp_path / "figures").mkdir()
+    (tmp_path / "analysis").mkdir()
+    fig = pd.DataFrame({"method": ["eulerian"] * 3, "phi": [0.05, 0.1, 0.2],
+                        "ratio": [0.9, 0.8, 0.7], "filter_dp": [9.0, 15.0, 21.0]})  # fmt: skip
+    fig.to_csv(tmp_path / "figures" / "fig.csv", index=False)
+    table = fig.assign(ratio=[0.9, np.nan, 0.7])  # an empty bin: allowed in a table
+    table.to_csv(tmp_path / "analysis" / "corrections.csv", index=False)
+    table.to_parquet(tmp_path / "analysis" / "t.parquet")
+    (tmp_path / "summary.json").write_text('{"kappa": [3.1, null], "n": 2}')
+    assert checks.nonfinite_outputs(tmp_path) == []
+    fig.assign(ratio=[0.9, np.nan, 0.7]).to_csv(tmp_path / "figures" / "nan.csv", index=False)
+    fig.assign(filter_dp=[np.inf, 15, 21]).to_csv(tmp_path / "figures" / "inf.csv", index=False)
+    table.assign(phi=[0.05, -np.inf, 0.2]).to_parquet(tmp_path / "analysis" / "inf.parquet")
+    (tmp_path / "bad.json").write_text('{"kappa": [Infinity]}')
+    assert checks.nonfinite_outputs(tmp_path) == [
+        "analysis/inf.parquet: inf",
+        "bad.json: inf",
+        "figures/inf.csv: inf",
+        "figures/nan.csv: NaN in drawn data",
+    ]
 
 
 def test_the_width_figure_leaves_out_the_one_cell_filter(tmp_path):

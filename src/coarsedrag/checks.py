@@ -156,3 +156,48 @@ def case_checks(
     return CaseChecks(
         times, slips, ratios, steady, drift, budget, msg + "." + sentence, rate, corrections
     )
+
+
+def nonfinite_outputs(directory: Any) -> list[str]:
+    """What under ``directory`` holds a number that is not finite: an infinity in any numeric
+    column of a CSV or parquet table, or in a JSON file; a NaN in the data written beside a
+    figure (under a ``figures`` folder: what was drawn). A NaN elsewhere is allowed: the
+    analysis tables write a bin with no sample as an empty field. An empty list: clean."""
+    import json
+    import math
+    from pathlib import Path
+
+    import pandas as pd
+
+    bad: list[str] = []
+    root = Path(directory)
+    for path in sorted(root.rglob("*")):
+        if path.suffix not in (".csv", ".parquet", ".json") or not path.is_file():
+            continue
+        name = str(path.relative_to(root))
+        if path.suffix == ".json":
+            found: list[float] = []
+
+            def scan(x: Any, found: list[float] = found) -> None:
+                if isinstance(x, float) and math.isinf(x):
+                    found.append(x)
+                elif isinstance(x, dict):
+                    for v in x.values():
+                        scan(v)
+                elif isinstance(x, list):
+                    for v in x:
+                        scan(v)
+
+            scan(json.loads(path.read_text()))
+            if found:
+                bad.append(f"{name}: inf")
+            continue
+        if path.suffix == ".csv" and path.stat().st_size <= 1:
+            continue
+        data = pd.read_csv(path) if path.suffix == ".csv" else pd.read_parquet(path)
+        values = data.select_dtypes("number").to_numpy(float)
+        if np.isinf(values).any():
+            bad.append(f"{name}: inf")
+        if "figures" in path.relative_to(root).parts and np.isnan(values).any():
+            bad.append(f"{name}: NaN in drawn data")
+    return bad
