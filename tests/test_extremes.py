@@ -164,11 +164,12 @@ def test_nonfinite_outputs_are_found(tmp_path):
     """The NaN/inf check of the corner runs and bench/stability.py: clean outputs pass; an
     injected NaN in a figure's data, an inf abscissa (Fig. 7's old one-cell filter), an inf
     in an analysis table or a summary are each reported by file; an empty analysis bin
-    (NaN outside the figures) is allowed."""
+    (NaN outside the figures) and a missing interval bound (no error bar) are allowed."""
     (tmp_path / "figures").mkdir()
     (tmp_path / "analysis").mkdir()
     fig = pd.DataFrame({"method": ["eulerian"] * 3, "phi": [0.05, 0.1, 0.2],
-                        "ratio": [0.9, 0.8, 0.7], "filter_dp": [9.0, 15.0, 21.0]})  # fmt: skip
+                        "ratio": [0.9, 0.8, 0.7], "ratio_lo": [0.8, np.nan, 0.6],
+                        "filter_dp": [9.0, 15.0, 21.0]})  # fmt: skip
     fig.to_csv(tmp_path / "figures" / "fig.csv", index=False)
     table = fig.assign(ratio=[0.9, np.nan, 0.7])  # an empty bin: allowed in a table
     table.to_csv(tmp_path / "analysis" / "corrections.csv", index=False)

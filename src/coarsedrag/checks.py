@@ -161,8 +161,10 @@ def case_checks(
 def nonfinite_outputs(directory: Any) -> list[str]:
     """What under ``directory`` holds a number that is not finite: an infinity in any numeric
     column of a CSV or parquet table, or in a JSON file; a NaN in the data written beside a
-    figure (under a ``figures`` folder: what was drawn). A NaN elsewhere is allowed: the
-    analysis tables write a bin with no sample as an empty field. An empty list: clean."""
+    figure (under a ``figures`` folder: what was drawn), except in an interval's bounds
+    (``*_lo``, ``*_hi``: no interval, no error bar drawn, as with too few snapshots). A NaN
+    elsewhere is allowed: the analysis tables write a bin with no sample as an empty field.
+    An empty list: clean."""
     import json
     import math
     from pathlib import Path
@@ -198,6 +200,8 @@ def nonfinite_outputs(directory: Any) -> list[str]:
         values = data.select_dtypes("number").to_numpy(float)
         if np.isinf(values).any():
             bad.append(f"{name}: inf")
-        if "figures" in path.relative_to(root).parts and np.isnan(values).any():
+        drawn = data.select_dtypes("number")
+        drawn = drawn[[c for c in drawn if not c.endswith(("_lo", "_hi"))]]
+        if "figures" in path.relative_to(root).parts and drawn.isna().to_numpy().any():
             bad.append(f"{name}: NaN in drawn data")
     return bad
