@@ -111,9 +111,11 @@ def main() -> None:
         f"c_cfd = {c_cfd:.3g} core-s per cell per fluid step (pimpleFoam, "
         f"{int(np.prod(case2.shape))} cells, {args.cfd_steps} steps)"
     )
-    paper = config.validate(config.load("paper"))
+    # the paper's own set-up: the coupled CFDEM code (the scene runs DPMFoam by default,
+    # whose cost figure is its own, bench/solver_cost.py), with LIGGGHTS' standalone cost
+    paper = config.validate({**config.load("paper"), "backend": "cfdem"})
     paper["cost"] = {**paper["cost"], "dem_particle_step_s": c_dem, "cfd_cell_step_s": c_cfd}
-    print("\n# the paper scene with these figures (256 tasks):")
+    print("\n# the paper scene as cfdem with these figures (256 tasks):")
     print(cost.format_table(cost.table(paper)), end="")
     big = next(r for r in cost.table(paper) if r["case"] == "d75_phi0.300")
     implied = (150 * 256 * 3600 - c_cfd * big["cells"] * big["cfd_steps"]) / (

@@ -13,6 +13,7 @@ dependencies:
   - pyyaml=6.0
   - jsonschema=4.26
   - matplotlib=3.11
+  - pyvista=0.49  # the phi pictures (draw_picture)
   - meshio=5.3
   - numba=0.68
   - pip

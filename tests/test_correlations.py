@@ -194,3 +194,20 @@ def test_sp_correction_between_zero_and_one_at_unit_slip():
         corr = c.schneiderbauer_pirker_correction(phi, _width(delta_star), U_T, G)
         assert np.all(np.isfinite(corr))
         assert np.all(corr > 0) and np.all(corr <= 1)
+
+
+def test_no_scene_reaches_the_sp_range():
+    """README: with the Stokes v_t, Delta* <= 0.8 for every filter of every scene (the
+    largest: 21 d_p at 50 um), so the S&P curve is never drawn."""
+    from pathlib import Path
+
+    from coarsedrag import config
+
+    largest = 0.0
+    for path in sorted((Path(__file__).parents[1] / "config" / "scenes").glob("*.yaml")):
+        cfg = config.validate(config.load(path.stem))
+        for case in config.cases(cfg):
+            width = max(cfg["analysis"]["filter_cells"]) * case.cell_size
+            ds = c.schneiderbauer_pirker_delta_star(width, case.v_t, case.material.gravity)
+            largest = max(largest, float(ds))
+    assert 0.79 < largest <= 0.81 < c.SP_MIN_DELTA_STAR

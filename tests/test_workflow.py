@@ -82,7 +82,7 @@ def test_paper_dry_run_lists_the_whole_study_fast(tmp_path):
     assert cfg["backend"] == "dpmfoam"
     for c in config.cases(cfg):
         assert dpmfoam.decomposition(c.shape, 256) == (16, 16, 1)
-    assert elapsed < 20.0  # the README's "about 4 s" is a measured figure, not this bound
+    assert elapsed < 20.0  # the README's "4-7 s" is a measured figure, not this bound
 
 
 def job_counts(text: str) -> dict[str, int]:
