@@ -34,7 +34,7 @@ def step_cost(res: Path, case: str, window: float = 5.0) -> None:
 
     import numpy as np
 
-    from coarsedrag import config, physics
+    from coarsedrag import config, physics, runner
     from coarsedrag.cases.plan import plan_case
 
     cfg = config.validate(config.load(res.name))
@@ -76,6 +76,26 @@ def step_cost(res: Path, case: str, window: float = 5.0) -> None:
                 parts.append(part)
         head = f"CPU-s per fluid step ({log.name}"
         if np.isfinite(sub).any():
+            head += f"; the plan's sub-cycles: {planned}"
+        print(head + "): " + ", ".join(parts))
+    # the runner's per-step record in the run directory (kept when a rerun replaces the logs)
+    steps = sorted((res / "runs" / case / "postProcessing" / runner.STEPS).glob("*/steps.dat"))
+    for f in steps:
+        rec = np.loadtxt(f, ndmin=2)
+        if len(rec) < 3:
+            continue
+        t, e, sub = rec[:, 0], rec[:, 1], rec[:, 3]
+        edges = np.arange(math.floor(t.min() / tau), t.max() / tau + window, window)
+        parts = []
+        for a, b in zip(edges[:-1], edges[1:], strict=False):
+            idx = np.flatnonzero((t >= a * tau) & (t < b * tau))
+            if idx.size > 2:
+                part = f"{a:g}-{b:g} tau_p: {np.median(np.diff(e[idx])):.2f}"
+                if sub[idx].max() > 1:
+                    part += f" ({np.median(sub[idx]):.0f} sub-cycles)"
+                parts.append(part)
+        head = f"CPU-s per fluid step (record from t = {f.parent.name} s"
+        if sub.max() > 1:
             head += f"; the plan's sub-cycles: {planned}"
         print(head + "): " + ", ".join(parts))
 

@@ -9,8 +9,8 @@ Each corner is the smoke box (12 x 12 x 24 d_p, 3 d_p cells) on one rank, LIGGGH
 four snapshots evenly spaced over the run. Asserted per corner (a failure is printed in the
 table and makes the exit status 1): no NaN or inf in the gas fields and particles, no inf
 in any analysis table or summary and no NaN in any figure's data (``checks.
-nonfinite_outputs``: an empty bin is an empty field in the analysis tables), no lost particle, every particle in the box, particle
-and gas speeds below 10 v_t, the domain-mean slip bounded (below 10 v_t), the largest
+nonfinite_outputs``: an empty bin is an empty field in the analysis tables), no lost
+particle, every particle in the box, particle and gas speeds below 10 v_t, the domain-mean slip bounded (below 10 v_t), the largest
 Courant number the solver printed below 1. Prints a Markdown table (the README shows it).
 The CI version is ``tests/test_extremes.py`` (shorter runs, DPMFoam only, the same
 ``nonfinite_outputs`` check, which ``test_nonfinite_outputs_are_found`` shows can fail).

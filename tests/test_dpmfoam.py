@@ -170,6 +170,19 @@ def _check_subcycles(run, log, case, p, cfg) -> None:
         expected = physics.openfoam_subcycles(case.d_p, case.material, p.dt, fastest, res)
         seen.append((steps[after], expected))
     assert all(a == b for a, b in seen), seen
+    # the runner's per-step record in the run directory (it outlives the job logs): every
+    # step once, with the sub-cycles and the CPU and wall seconds the solver printed
+    files = sorted((run / "postProcessing" / runner.STEPS).glob("*/steps.dat"))
+    rec = np.concatenate([np.loadtxt(f, ndmin=2) for f in files])
+    assert rec.shape == (len(times), 5)
+    np.testing.assert_allclose(rec[:, 0], times, rtol=1e-9)
+    assert [int(k) for k in rec[:, 3]] == [steps[t] for t in times]
+    for f in files:  # CPU and wall seconds count from each solver start (a leg)
+        one = np.loadtxt(f, ndmin=2)
+        assert np.all(np.diff(one[:, 1]) >= 0) and np.all(np.diff(one[:, 2]) >= 0)
+    assert np.all(rec[:, 4] >= 0) and rec[-1, 4] > 0  # Courant: 0 on the first step from rest
+    cpu = [float(x) for x in re.findall(r"(?m)^ExecutionTime = (\S+) s", text)]
+    np.testing.assert_allclose(rec[:, 1], cpu, rtol=1e-12)
     assert max(a for a, _ in seen) > 1  # the count is exercised, not the 1 of a cloud at rest
     # at the plan's impact speed the same formula gives the plan's DPMFoam count
     u_ref = cfg["solver"]["impact_speed_vt"] * physics.wen_yu_terminal_velocity(

@@ -27,6 +27,9 @@ from .readers import openfoam
 TIME_LINE = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
 MOMENTUM_LINE = re.compile(r"^\s*Linear momentum\s*=\s*\(([^)]*)\)")
 COURANT_LINE = re.compile(r"^Courant Number mean:\s*(\S+)\s+max:\s*(\S+)")
+EXEC_LINE = re.compile(r"^ExecutionTime = ([0-9.eE+-]+) s\s+ClockTime = ([0-9.eE+-]+) s")
+SUBCYCLE_LINE = re.compile(r"^\s*(\d+) move-collide subCycles")
+STEPS = "coarsedrag.steps"  # postProcessing/<this>/<start>/steps.dat: the per-step record
 # A solver that prints no new time step for max(STALL_MIN_S, STALL_STEPS x its slowest step
 # so far) is stalled (seen: MPPICFoam at 100 % CPU, no step for 12 minutes, as clumps formed
 # at a Courant number of 1.1) and is stopped; writes of big clouds take many steps' time.
@@ -238,6 +241,14 @@ def _series_file(rundir: Path, start: float) -> Path:
     return d / "momentum.dat"
 
 
+def _steps_file(rundir: Path, start: float) -> Path:
+    """Where the per-step record of a run started at ``start`` goes (beside the momentum
+    series): it outlives the workflow's logs, which Snakemake replaces when a job reruns."""
+    d = rundir / "postProcessing" / STEPS / f"{start:.12g}"
+    d.mkdir(parents=True, exist_ok=True)
+    return d / "steps.dat"
+
+
 def _stream(
     cmd: Sequence[str],
     cwd: Path,
@@ -247,6 +258,7 @@ def _stream(
     series: Path | None = None,
     since: tuple[float, float] | None = None,
     stall: tuple[float, float] = (STALL_MIN_S, STALL_STEPS),
+    steps: Path | None = None,
 ) -> float | None:
     """Run ``cmd``, copying its output to ``log``, reporting progress, and (``series``)
     keeping the cloud's per-step "Linear momentum" as rows ``t px py pz``. ``since``
@@ -265,6 +277,12 @@ def _stream(
     rows = open(series, "a", buffering=1) if series is not None else None
     if rows is not None and rows.tell() == 0:
         rows.write("# Time  cloud linear momentum (x y z) [kg m/s]\n")
+    record = open(steps, "a", buffering=1) if steps is not None else None
+    if record is not None and record.tell() == 0:
+        record.write(
+            "# Time  ExecutionTime [CPU-s]  ClockTime [s]  collision sub-cycles  Courant max\n"
+        )
+    subcycles, co_max = 1, float("nan")
     with subprocess.Popen(
         cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=foam_env(), text=True
     ) as proc:
@@ -272,6 +290,16 @@ def _stream(
         watch = _StallWatch(proc, *stall)
         for line in proc.stdout:
             log.write(line)
+            if record is not None and t is not None:
+                ex = EXEC_LINE.match(line)
+                if ex:
+                    record.write(f"{t!r} {ex.group(1)} {ex.group(2)} {subcycles} {co_max!r}\n")
+                    subcycles = 1
+                    continue
+                sc = SUBCYCLE_LINE.match(line)
+                if sc:
+                    subcycles = int(sc.group(1))
+                    continue
             if rows is not None and t is not None:
                 mom = MOMENTUM_LINE.match(line)
                 if mom:
@@ -281,7 +309,8 @@ def _stream(
             if co:
                 courant = f"mean {co.group(1)}, max {co.group(2)}"
                 try:
-                    courant_max = max(courant_max or 0.0, float(co.group(2)))
+                    co_max = float(co.group(2))
+                    courant_max = max(courant_max or 0.0, co_max)
                 except ValueError:
                     pass
                 continue
@@ -306,6 +335,8 @@ def _stream(
         watch.stop()
     if rows is not None:
         rows.close()
+    if record is not None:
+        record.close()
     if watch.stalled_for is not None:
         log.write(f"coarsedrag: stopped a stalled solver after {watch.stalled_for:.0f} s\n")
         log.flush()
@@ -626,11 +657,12 @@ def run_case(
                 if mpi.endswith("mpirun"):
                     launcher[1:1] = ["--allow-run-as-root", "--oversubscribe"]
                 co = _stream([*launcher, app, "-parallel"], rundir, log, end_time, progress,
-                             series, since)  # fmt: skip
+                             series, since, steps=_steps_file(rundir, latest))  # fmt: skip
                 courants += [co] if co is not None else []
                 _run(["reconstructPar", "-newTimes"], rundir, log)
             else:
-                co = _stream([app], rundir, log, end_time, progress, series, since)
+                co = _stream([app], rundir, log, end_time, progress, series, since,
+                             steps=_steps_file(rundir, latest))  # fmt: skip
                 courants += [co] if co is not None else []
         written = [t for t, _ in openfoam.time_directories(foam)]
     missing = [
