@@ -10,8 +10,9 @@ four snapshots evenly spaced over the run. Asserted per corner (a failure is pri
 table and makes the exit status 1): no NaN or inf in the gas fields and particles, no inf
 in any analysis table or summary and no NaN in any figure's data (``checks.
 nonfinite_outputs``: an empty bin is an empty field in the analysis tables), no lost
-particle, every particle in the box, particle and gas speeds below 10 v_t, the domain-mean slip bounded (below 10 v_t), the largest
-Courant number the solver printed below 1. Prints a Markdown table (the README shows it).
+particle, every particle in the box, particle and gas speeds below 10 v_t, the domain-mean
+slip bounded (below 10 v_t), the largest Courant number the solver printed below 1. Prints
+a Markdown table (the README shows it).
 The CI version is ``tests/test_extremes.py`` (shorter runs, DPMFoam only, the same
 ``nonfinite_outputs`` check, which ``test_nonfinite_outputs_are_found`` shows can fail).
 Momentum is bounded through the speeds and the mean slip; the mixture-momentum balance is
