@@ -100,16 +100,28 @@ def step_cost(res: Path, case: str, window: float = 5.0) -> None:
         print(head + "): " + ", ".join(parts))
 
 
-def solver_cost(res: Path, case: str) -> list[Path]:
+def solver_cost(res: Path, case: str, earlier: list[Path] | None = None) -> list[Path]:
     """The solver's wall and CPU seconds (Snakemake's benchmark files, every chunk) beside
-    the cost model's prediction with and without its safety factor; returns the files read."""
+    the cost model's prediction with and without its safety factor; returns the files read.
+    A run extended under a longer schedule reruns its finished chunks as no-ops, which
+    replace their benchmark files: ``earlier`` are the first run's (kept copies), added in;
+    the no-op ones (under a minute each) are left out and counted."""
     from coarsedrag import config, cost
 
     files = sorted((res / "benchmarks" / "simulate").glob(f"{case}.chunk*.tsv"))
     if not files:
         return []
-    rows = pd.concat([pd.read_csv(f, sep="\t") for f in files], ignore_index=True)
+    tables = [(f, pd.read_csv(f, sep="\t")) for f in files]
+    noop = [f for f, t in tables if float(t["s"].sum()) < 60.0] if earlier else []
+    kept = [t for f, t in tables if f not in noop]
+    kept += [pd.read_csv(f, sep="\t") for f in earlier or []]
+    rows = pd.concat(kept, ignore_index=True)
     wall, cpu = float(rows["s"].sum()), float(rows["cpu_time"].sum())
+    if earlier:
+        print(
+            f"chunks: {len(earlier)} of the first run ({', '.join(f.name for f in earlier)}), "
+            f"{len(kept) - len(earlier)} of the extension, {len(noop)} no-op reruns left out"
+        )
     cfg = config.validate(config.load(res.name))
     est = cost.estimate_case(config.case_by_name(cfg, case), cfg)
     safety = float(cfg["cost"]["safety"])
@@ -118,7 +130,7 @@ def solver_cost(res: Path, case: str) -> list[Path]:
         f"{est.wall_hours:.3g} h with its {safety:g} safety factor, "
         f"{est.wall_hours / safety:.3g} h without ({est.core_hours:.3g} core-h with it)"
     )
-    return files
+    return [f for f in files if f not in noop]
 
 
 def heterogeneity_row(h: dict) -> str:
@@ -155,6 +167,13 @@ def main() -> int:
     ap.add_argument("results", type=Path, nargs="?", default=Path("results/clusters"))
     ap.add_argument("--copy", type=Path, default=None)
     ap.add_argument("--window-tau", type=float, default=5.0, help="step-cost window [tau_p]")
+    ap.add_argument(
+        "--earlier",
+        type=Path,
+        nargs="+",
+        default=None,
+        help="benchmark TSVs of the chunks a run had before it was extended (kept copies)",
+    )
     args = ap.parse_args()
     res = args.results
     scene = res.name
@@ -172,7 +191,7 @@ def main() -> int:
             print(heterogeneity_row(h))
         print(f"largest Courant number printed: {info.get('courant_max')}")
         step_cost(res, info["case"], args.window_tau)
-        benchmarks += solver_cost(res, info["case"])
+        benchmarks += solver_cost(res, info["case"], args.earlier)
     variant_heterogeneity(res)
     corr = pd.read_csv(res / "analysis" / "corrections.csv")
     base = pd.read_csv(res / "analysis" / "baseline.csv")
