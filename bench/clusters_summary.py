@@ -111,6 +111,7 @@ def solver_cost(res: Path, case: str, earlier: list[Path] | None = None) -> list
     files = sorted((res / "benchmarks" / "simulate").glob(f"{case}.chunk*.tsv"))
     if not files:
         return []
+    earlier = [f for f in earlier or [] if f"{case}.chunk" in f.name]
     tables = [(f, pd.read_csv(f, sep="\t")) for f in files]
     noop = [f for f, t in tables if float(t["s"].sum()) < 60.0] if earlier else []
     kept = [t for f, t in tables if f not in noop]

@@ -21,10 +21,11 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 from coarsedrag import config, cost, packing, runner
 from coarsedrag.cases import dpmfoam, plan
 
-SUB = re.compile(r"^\s*(\d+) move-collide subCycles", re.M)
 STEP = re.compile(r"^ExecutionTime = ([0-9.eE+-]+) s\s+ClockTime = ([0-9.eE+-]+) s", re.M)
 
 
@@ -58,10 +59,14 @@ def run(cfg: dict, case, steps: int, collisions: bool, x, tmp: Path, name: str) 
     (cpu0, wall0), (cpu1, wall1) = times[0], times[-1]
     n = len(times) - 1
     per_cpu = (cpu1 - cpu0) / n
-    # DPMFoam prints its own collision sub-cycles each step ("N move-collide subCycles"):
-    # sized by its fastest particle, fewer than the plan's count in a run started from rest
-    subs = [int(k) for k in SUB.findall(log.read_text())] if collisions else []
-    substeps = sum(subs[1:]) / len(subs[1:]) if len(subs) > 1 else 1.0
+    # DPMFoam's own collision sub-cycles per step (sized by its fastest particle: fewer than
+    # the plan's count in a run from rest), from the runner's per-step record, over the same
+    # steps as the CPU difference (the second to the last)
+    rec = np.concatenate(
+        [np.loadtxt(f, ndmin=2) for f in (tmp / name).glob(f"postProcessing/{runner.STEPS}/*/*")]
+    )
+    assert len(rec) == len(times), (len(rec), len(times))
+    substeps = float(rec[np.argsort(rec[:, 0])][1:, 3].mean()) if collisions else 1.0
     par = c["cost"]
     predicted = cost.particle_step_s(par, c["backend"]) * case.n_particles * substeps + par[
         "cfd_cell_step_s"

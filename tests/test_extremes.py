@@ -186,6 +186,10 @@ def test_nonfinite_outputs_are_found(tmp_path):
         "figures/inf.csv: inf",
         "figures/nan.csv: NaN in drawn data",
     ]
+    assert checks.nonfinite_outputs(tmp_path / "figures") == [  # a figures folder itself
+        "inf.csv: inf",
+        "nan.csv: NaN in drawn data",
+    ]
 
 
 def test_the_width_figure_leaves_out_the_one_cell_filter(tmp_path):

@@ -201,7 +201,9 @@ def nonfinite_outputs(directory: Any) -> list[str]:
         if np.isinf(values).any():
             bad.append(f"{name}: inf")
         drawn = data.select_dtypes("number")
-        drawn = drawn[[c for c in drawn if not c.endswith(("_lo", "_hi"))]]
-        if "figures" in path.relative_to(root).parts and drawn.isna().to_numpy().any():
+        bounds = [c for c in drawn if c.endswith(("_lo", "_hi")) and not c.startswith("phi_")]
+        drawn = drawn.drop(columns=bounds)
+        figure = "figures" in path.parts[len(root.parts) - 1 :]  # root itself may be one
+        if figure and drawn.isna().to_numpy().any():
             bad.append(f"{name}: NaN in drawn data")
     return bad

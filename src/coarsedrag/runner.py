@@ -21,7 +21,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TextIO
 
-from . import drive
+from . import atomic, drive
 from .readers import openfoam
 
 TIME_LINE = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
@@ -168,6 +168,25 @@ def drop_incomplete_times(rundir: Path, log: TextIO, fields: Sequence[str] = FIE
 SCHEDULE_KEYS = frozenset({"snapshot_times", "snapshot_steps", "warmup_end", "plan"})
 
 
+# written by the runner (end time, write interval) or only the initial condition
+RUNNER_OWNED = frozenset({"system/controlDict", "constant/kinematicCloudPositions"})
+
+
+def setup_files_differ(template: Path, rundir: Path) -> list[str]:
+    """The template's constant/ and system/ files whose content differs from the run
+    directory's (or that it lacks), but for those the runner owns (``RUNNER_OWNED``)."""
+    out = []
+    for sub in ("constant", "system"):
+        for f in sorted((template / sub).rglob("*")) if (template / sub).is_dir() else []:
+            name = str(f.relative_to(template))
+            if not f.is_file() or name in RUNNER_OWNED:
+                continue
+            mine = rundir / name
+            if not mine.is_file() or mine.read_bytes() != f.read_bytes():
+                out.append(name)
+    return out
+
+
 def _reschedule(old: dict, new: dict, foam: Path, log: TextIO) -> None:
     """Accept a new schedule for a run directory (more snapshots, a longer warm-up): every
     snapshot time of the new schedule that the run has already passed must be among its
@@ -192,13 +211,18 @@ def _reschedule(old: dict, new: dict, foam: Path, log: TextIO) -> None:
     k = 1
     while (rundir / f"coarsedrag.json.{k}").exists():
         k += 1
-    os.replace(rundir / "coarsedrag.json", rundir / f"coarsedrag.json.{k}")
-    (rundir / "coarsedrag.json").write_text(json.dumps(new, indent=2))
-    log.write(
-        f"schedule changed: snapshots {len(old['snapshot_times'])} -> "
+    shutil.copy2(rundir / "coarsedrag.json", rundir / f"coarsedrag.json.{k}")
+    atomic.write_json(rundir / "coarsedrag.json", new)  # a kill leaves the old or the new
+    same = all(old.get(key) == new.get(key) for key in SCHEDULE_KEYS - {"plan"})
+    what = (
+        "the plan's description changed (the schedule did not)"
+        if same
+        else f"schedule changed: snapshots {len(old['snapshot_times'])} -> "
         f"{len(new['snapshot_times'])}, end {old['snapshot_times'][-1]:.6g} -> "
-        f"{new['snapshot_times'][-1]:.6g} s; resuming "
-        f"from t = {latest:.6g} s (old metadata kept as coarsedrag.json.{k})\n"
+        f"{new['snapshot_times'][-1]:.6g} s"
+    )
+    log.write(
+        f"{what}; resuming from t = {latest:.6g} s (old metadata kept as coarsedrag.json.{k})\n"
     )
 
 
@@ -210,6 +234,9 @@ def prepare(template: Path, rundir: Path, log: TextIO, mesh: bool = True) -> dic
         # a key one side lacks counts as null: a setting added later with a null default
         # (solver.max_courant) does not make an older run directory a different set-up
         differ = sorted(k for k in old.keys() | meta.keys() if old.get(k) != meta.get(k))
+        # the physics a run uses lives in its dictionaries too (collision steps, particle
+        # stress, decomposition): any of the template's that differs is a different set-up
+        differ += setup_files_differ(template, rundir) if mesh else []
         if differ and set(differ) <= SCHEDULE_KEYS:
             drop_incomplete_times(
                 rundir if mesh else rundir / "CFD", log, FIELDS if mesh else CFDEM_FIELDS
