@@ -2,14 +2,14 @@
 # = 1.06 x 1.06 x 4.2 v_t^2/g, 8 x 8 x 32 cells of 3 d_p, 10,561 particles) with DPMFoam's Hertz
 # contacts instead of MP-PIC's particle stress, so that the DEM-against-MP-PIC trade is measured
 # where clusters exist (`snakemake tradeoff` on it: the backend knob runs its MP-PIC twin).
-# 7 tau_p of warm-up and 3 snapshots 1 tau_p apart (10 tau_p in all), fewer than the paper's
-# 10 + 20, so that it fits one 3 h sitting: it took 7928 s wall on 2 ranks, 9.9 min per tau_p
-# over the first 3 tau_p and ~15 once clustering (E = 1 MPa, 12 steps per contact; DPMFoam's
-# collision sub-cycles rise with its fastest particle). Its slip saturates by ~7 tau_p, its
-# filtered heterogeneity had not by 10 (README). `coarsedrag cost clusters-dem` says 1.35 h
-# (linear in particles: it knows nothing of the rise with clustering). It runs in
-# restart chunks planned at under half an hour (cost.max_runtime_h), so that a stopped session loses at
-# most one chunk's progress since its last written time.
+# 10 tau_p of warm-up and 7 snapshots 1 tau_p apart (17 tau_p in all), fewer than the paper's
+# 10 + 20: DEM costs 12-15 min of wall time per tau_p here once it clusters. It first ran as
+# 7 + 3 (10 tau_p, 7928 s wall on 2 ranks in one sitting) and was then extended to 10 + 7 by
+# raising the schedule: the run resumed from 10 tau_p (README). Its cost
+# (`coarsedrag cost clusters-dem`) counts DPMFoam's own collision sub-cycles at the plan's
+# impact speed, which its fastest particle reaches once clustered (175 planned, 176-180 seen).
+# It runs in restart chunks planned at under half an hour (cost.max_runtime_h), so that a
+# stopped session loses at most one chunk's progress since its last written time.
 scene: clusters-dem
 purpose: demo
 cases:
