@@ -123,6 +123,12 @@ def solver_cost(res: Path, case: str, earlier: list[Path] | None = None) -> list
             f"chunks: {len(earlier)} of the first run ({', '.join(f.name for f in earlier)}), "
             f"{len(kept) - len(earlier)} of the extension, {len(noop)} no-op reruns left out"
         )
+        ext = pd.concat(kept[: len(kept) - len(earlier)], ignore_index=True)
+        first = pd.concat(kept[len(kept) - len(earlier) :], ignore_index=True)
+        print(
+            f"first run: {first['s'].sum():.0f} s wall, {first['cpu_time'].sum():.0f} CPU-s; "
+            f"extension: {ext['s'].sum():.0f} s wall, {ext['cpu_time'].sum():.0f} CPU-s"
+        )
     cfg = config.validate(config.load(res.name))
     est = cost.estimate_case(config.case_by_name(cfg, case), cfg)
     safety = float(cfg["cost"]["safety"])

@@ -179,7 +179,7 @@ properties:
     description: "cost model (src/coarsedrag/cost.py); figures measured by bench/cost_model.py"
     properties:
       dem_particle_step_s: {type: number, exclusiveMinimum: 0, maximum: 1, default: 8.0e-6, description: "core-seconds per particle per DEM step of the coupled solver, backend cfdem (8e-6: the paper's >150 h on 256 cores for 31.7 M particles; LIGGGHTS alone: 6e-8, bench/cost_model.py)"}
-      dpmfoam_particle_step_s: {type: number, exclusiveMinimum: 0, maximum: 1, default: 6.0e-6, description: "core-seconds per particle per collision step of DPMFoam (6.0e-6: bench/solver_cost.py, serial, the demo case)"}
+      dpmfoam_particle_step_s: {type: number, exclusiveMinimum: 0, maximum: 1, default: 7.5e-6, description: "core-seconds per particle per collision sub-cycle DPMFoam takes (its own count, physics.openfoam_subcycles) on 2 ranks (7.5e-6: clusters-dem 10-17 tau_p, clustered; serial and homogeneous 4.9e-6, bench/solver_cost.py)"}
       mppic_particle_step_s: {type: number, exclusiveMinimum: 0, maximum: 1, default: 8.0e-6, description: "core-seconds per particle per fluid step of MPPICFoam on 2 ranks (the clusters scenes' wall times give it)"}
       cfd_cell_step_s: {type: number, exclusiveMinimum: 0, maximum: 1, default: 3.8e-6, description: "core-seconds per fluid cell per fluid step"}
       mem_particle_bytes: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, default: 2000}

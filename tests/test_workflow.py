@@ -77,7 +77,7 @@ def test_paper_dry_run_lists_the_whole_study_fast(tmp_path):
         assert "mpi=srun" in res.group(1) and "tasks=256" in res.group(1)
         assert "cpus_per_task=1" in res.group(1)
     assert "Group job post" in out  # per-snapshot jobs grouped
-    assert counts["total"] == sum(v for k, v in counts.items() if k != "total") == 505  # README
+    assert counts["total"] == sum(v for k, v in counts.items() if k != "total") == 552  # README
     # DPMFoam (the default backend here): 256 ranks as x/y columns, z never split
     assert cfg["backend"] == "dpmfoam"
     for c in config.cases(cfg):

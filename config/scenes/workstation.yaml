@@ -1,6 +1,7 @@
 # The three particle sizes at <phi> = 0.1 in a box a fifth of the paper's edge (48 d_p:
 # 0.74 v_t^2/g across at 75 um, far less at 150 and 300 um, so the clusters are box-limited).
-# DPMFoam on 2 cores: about 350 wall-hours (`coarsedrag cost workstation`), not a weekend.
+# DPMFoam on 2 cores: about 620 wall-hours with the 1.5 safety factor, 415 without
+# (`coarsedrag cost workstation`), not a weekend.
 # Filters up to a third of the lateral box (5 cells), as a closure scene must keep.
 scene: workstation
 purpose: closure
