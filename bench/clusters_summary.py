@@ -135,7 +135,7 @@ def solver_cost(res: Path, case: str, earlier: list[Path] | None = None) -> list
     print(
         f"solver: {wall:.0f} s wall, {cpu:.0f} CPU-s in {len(files)} chunk(s); cost model "
         f"{est.wall_hours:.3g} h with its {safety:g} safety factor, "
-        f"{est.wall_hours / safety:.3g} h without ({est.core_hours:.3g} core-h with it)"
+        f"{est.wall_hours / safety:.3g} h without ({est.core_hours:.3g} core-h without it)"
     )
     return [f for f in files if f not in noop]
 

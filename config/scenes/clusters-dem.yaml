@@ -7,7 +7,8 @@
 # 7 + 3 (10 tau_p, 7928 s wall on 2 ranks in one sitting) and was then extended to 10 + 7 by
 # raising the schedule: the run resumed from 10 tau_p (README). Its cost
 # (`coarsedrag cost clusters-dem`) counts DPMFoam's own collision sub-cycles at the plan's
-# impact speed, which its fastest particle reaches once clustered (175 planned, 176-180 seen).
+# impact speed, which its fastest particle reaches once clustered (175 planned; 179-191 seen,
+# medians per tau_p).
 # It runs in restart chunks planned at under half an hour (cost.max_runtime_h), so that a
 # stopped session loses at most one chunk's progress since its last written time.
 scene: clusters-dem
