@@ -190,7 +190,8 @@ def run_variant(
     (:class:`runner.SolverFailed`): a setting that makes the solver fail is a result of the
     tradeoff (its row says so), not a reason to lose the table of every other setting. Set-up
     errors and kills from outside (Ctrl-C, a time limit) still fail the job. The run directory
-    is kept; delete the variant's directory to try again."""
+    is kept (and resumed under a longer schedule); delete the variant's directory to try
+    again."""
     from . import stages
     from .runner import SolverFailed
 
@@ -198,8 +199,9 @@ def run_variant(
     paths = []
     for case in config.cases(vcfg):
         template = workdir / "cases" / case.name
-        if not template.exists():
-            stages.generate_case(vcfg, case.name, template, log=log)
+        # always from the variant's current configuration: a longer schedule resumes the
+        # variant's run directory (runner.prepare), an other change is refused there
+        stages.generate_case(vcfg, case.name, template, log=log)
         rundir = workdir / "runs" / case.name
         try:
             stages.simulate(
