@@ -49,6 +49,26 @@ def step_cost(res: Path, case: str, window: float = 5.0) -> None:
     ke_re = re.compile(
         r"Current mass in system\s*=\s*(\S+).*?Linear kinetic energy\s*=\s*(\S+)", re.S
     )
+
+    def print_windows(source, t, e, sub, rms=None) -> None:
+        """Per window: the median CPU-s per step, sub-cycles and rms speed where known."""
+        edges = np.arange(math.floor(t.min() / tau), t.max() / tau + window, window)
+        parts = []
+        for a, b in zip(edges[:-1], edges[1:], strict=False):
+            idx = np.flatnonzero((t >= a * tau) & (t < b * tau))
+            if idx.size > 2:
+                part = f"{a:g}-{b:g} tau_p: {np.median(np.diff(e[idx])):.2f}"
+                if np.isfinite(sub[idx]).any():
+                    part += f" ({np.nanmedian(sub[idx]):.0f} sub-cycles"
+                    if rms is not None:
+                        part += f", rms speed {np.nanmedian(rms[idx]):.2f} v_t"
+                    part += ")"
+                parts.append(part)
+        head = f"CPU-s per fluid step ({source}"
+        if np.isfinite(sub).any():
+            head += f"; the plan's sub-cycles: {planned}"
+        print(head + "): " + ", ".join(parts))
+
     for log in sorted((res / "logs" / "simulate").glob(f"{case}.chunk*.log")):
         rows = step_re.findall(log.read_text())
         if len(rows) < 3:
@@ -64,40 +84,15 @@ def step_cost(res: Path, case: str, window: float = 5.0) -> None:
                 for r in rows
             ]
         )
-        edges = np.arange(0, t.max() / tau + window, window)
-        parts = []
-        for a, b in zip(edges[:-1], edges[1:], strict=False):
-            idx = np.flatnonzero((t >= a * tau) & (t < b * tau))
-            if idx.size > 2:
-                part = f"{a:g}-{b:g} tau_p: {np.median(np.diff(e[idx])):.2f}"
-                if np.isfinite(sub[idx]).any():
-                    part += f" ({np.nanmedian(sub[idx]):.0f} sub-cycles"
-                    part += f", rms speed {np.nanmedian(rms[idx]):.2f} v_t)"
-                parts.append(part)
-        head = f"CPU-s per fluid step ({log.name}"
-        if np.isfinite(sub).any():
-            head += f"; the plan's sub-cycles: {planned}"
-        print(head + "): " + ", ".join(parts))
+        print_windows(log.name, t, e, sub, rms)
     # the runner's per-step record in the run directory (kept when a rerun replaces the logs)
     steps = sorted((res / "runs" / case / "postProcessing" / runner.STEPS).glob("*/steps.dat"))
     for f in steps:
         rec = np.loadtxt(f, ndmin=2)
         if len(rec) < 3:
             continue
-        t, e, sub = rec[:, 0], rec[:, 1], rec[:, 3]
-        edges = np.arange(math.floor(t.min() / tau), t.max() / tau + window, window)
-        parts = []
-        for a, b in zip(edges[:-1], edges[1:], strict=False):
-            idx = np.flatnonzero((t >= a * tau) & (t < b * tau))
-            if idx.size > 2:
-                part = f"{a:g}-{b:g} tau_p: {np.median(np.diff(e[idx])):.2f}"
-                if sub[idx].max() > 1:
-                    part += f" ({np.median(sub[idx]):.0f} sub-cycles)"
-                parts.append(part)
-        head = f"CPU-s per fluid step (record from t = {f.parent.name} s"
-        if sub.max() > 1:
-            head += f"; the plan's sub-cycles: {planned}"
-        print(head + "): " + ", ".join(parts))
+        sub = np.where(rec[:, 3] > 1, rec[:, 3], np.nan)  # the log prints no line for 1
+        print_windows(f"record from t = {f.parent.name} s", rec[:, 0], rec[:, 1], sub)
 
 
 def solver_cost(res: Path, case: str, earlier: list[Path] | None = None) -> list[Path]:

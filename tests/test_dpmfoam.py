@@ -184,11 +184,9 @@ def _check_subcycles(run, log, case, p, cfg) -> None:
     cpu = [float(x) for x in re.findall(r"(?m)^ExecutionTime = (\S+) s", text)]
     np.testing.assert_allclose(rec[:, 1], cpu, rtol=1e-12)
     assert max(a for a, _ in seen) > 1  # the count is exercised, not the 1 of a cloud at rest
-    # at the plan's impact speed the same formula gives the plan's DPMFoam count
-    u_ref = cfg["solver"]["impact_speed_vt"] * physics.wen_yu_terminal_velocity(
-        case.d_p, 0.0, case.material
-    )
-    assert p.foam_subcycles == physics.openfoam_subcycles(case.d_p, case.material, p.dt, u_ref, res)
+    # OpenFOAM's contact time is 1.87x shorter than the Hertz one at the same speed (R = d/4
+    # and 2 U against the plan's m*, r*): the plan's DPMFoam count is that many Hertz steps
+    assert 1.87 * 0.97 < p.foam_subcycles / p.collision_substeps < 1.87 * 1.03
 
 
 def test_two_ranks_give_the_serial_solution(tmp_path, smoke):
