@@ -21,7 +21,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from coarsedrag import correlations
+from coarsedrag import correlations, runner
 
 
 def step_cost(res: Path, case: str, window: float = 5.0) -> None:
@@ -93,6 +93,85 @@ def step_cost(res: Path, case: str, window: float = 5.0) -> None:
             continue
         sub = np.where(rec[:, 3] > 1, rec[:, 3], np.nan)  # the log prints no line for 1
         print_windows(f"record from t = {f.parent.name} s", rec[:, 0], rec[:, 1], sub)
+    record_rates(steps, c, cfg, window)
+
+
+def record_rates(steps: list[Path], c, cfg, window: float) -> None:
+    """The cost model's own figure, measured: per ``window`` tau_p of the per-step record,
+    the wall seconds per tau_p and the core-seconds (wall x tasks) per particle-step (per
+    particle and collision sub-cycle for DPMFoam) once the cell part at the model's
+    cfd_cell_step_s is taken out, beside the model's figure; and the whole record's."""
+    import numpy as np
+
+    from coarsedrag import cost
+
+    if not steps:
+        return
+    # each leg's clock starts at its own start: per-step increments within a leg only
+    t, dt, dwall, nsub = [], [], [], []
+    for f in steps:
+        rec = np.loadtxt(f, ndmin=2)
+        if len(rec) < 2:
+            continue
+        t.append(rec[1:, 0])
+        dt.append(np.diff(rec[:, 0]))
+        dwall.append(np.diff(rec[:, 2]))
+        nsub.append(np.maximum(rec[1:, 3], 1.0))
+    if not t:
+        return
+    t, dt = np.concatenate(t), np.concatenate(dt)
+    dwall, nsub = np.concatenate(dwall), np.concatenate(nsub)
+    tau = c.tau_p
+    tasks = int(cfg["solver"]["tasks"])
+    backend = str(cfg["backend"])
+    par = {k: float(v) for k, v in cfg["cost"].items()}
+    cells = math.prod(c.shape)
+    model = cost.particle_step_s(par, backend)
+    per_sub = backend == "dpmfoam"
+    unit = "particle-sub-cycle" if per_sub else "particle-step"
+
+    def rate(idx) -> tuple[float, float]:
+        core = float(dwall[idx].sum()) * tasks - par["cfd_cell_step_s"] * cells * idx.size
+        work = c.n_particles * (float(nsub[idx].sum()) if per_sub else idx.size)
+        return float(dwall[idx].sum()), core / work
+
+    edges = np.arange(math.floor(t.min() / tau), t.max() / tau + window, window)
+    parts = []
+    for a, b in zip(edges[:-1], edges[1:], strict=False):
+        idx = np.flatnonzero((t >= a * tau) & (t < b * tau))
+        if idx.size > 2:
+            wall, r = rate(idx)
+            span = float(dt[idx].sum()) / tau
+            parts.append(f"{a:g}-{b:g} tau_p: {wall / span / 60:.1f} min/tau_p, {r:.2e}")
+    wall, r = rate(np.arange(t.size))
+    print(
+        f"core-s per {unit} from the record (wall x {tasks} tasks, cell part at "
+        f"{par['cfd_cell_step_s']:g} removed; the model: {model:.2e}): " + ", ".join(parts)
+    )
+    print(
+        f"record in all: {t.size} fluid steps, {wall:.0f} s wall, {r:.2e} core-s per {unit} "
+        f"({r / model:.2f}x the model's)"
+    )
+
+
+def drive_corrections(res: Path, case: str) -> None:
+    """The drive corrections the runner made at the restarts (the run's drive log): the
+    mixture-momentum rate it found, in % of the solids' buoyant weight, and the jump's change.
+    Restarts whose rate was steady and within tolerance, or not steady, change nothing and are
+    not in the log (the chunk logs say so)."""
+    from coarsedrag import drive
+
+    log = drive.read_log(res / "runs" / case)
+    if not log:
+        print("drive corrections: none (every restart kept the drive)")
+        return
+    parts = [
+        f"t = {e['time']:.6g} s: rate {100 * e['rate_over_weight']:+.2f} % of W over "
+        f"{e['window'][0]:.4g}-{e['window'][1]:.4g} s, jump {e['old_jump']:.6g} -> "
+        f"{e['new_jump']:.6g}"
+        for e in log
+    ]
+    print("drive corrections: " + "; ".join(parts))
 
 
 def solver_cost(res: Path, case: str, earlier: list[Path] | None = None) -> list[Path]:
@@ -193,6 +272,7 @@ def main() -> int:
             print(heterogeneity_row(h))
         print(f"largest Courant number printed: {info.get('courant_max')}")
         step_cost(res, info["case"], args.window_tau)
+        drive_corrections(res, info["case"])
         benchmarks += solver_cost(res, info["case"], args.earlier)
     variant_heterogeneity(res)
     corr = pd.read_csv(res / "analysis" / "corrections.csv")
@@ -266,6 +346,11 @@ def main() -> int:
         for name in ("beyond.json", "two_marker.csv", "two_marker.png", "dynamic_kappa.csv"):
             if (res / "beyond" / name).is_file():
                 shutil.copy(res / "beyond" / name, out / f"{scene}_beyond_{name}")
+        for rec in sorted((res / "runs").glob(f"*/postProcessing/{runner.STEPS}/*/steps.dat")):
+            case_dir = rec.parents[3].name
+            shutil.copy(rec, out / f"{scene}_steps_{case_dir}_{rec.parent.name}.dat")
+        for log in sorted((res / "runs").glob("*/coarsedrag.drive.json")):
+            shutil.copy(log, out / f"{scene}_drive_{log.parent.name}.json")
         for png in (res / "figures").glob("*.png"):
             shutil.copy(png, out / f"{scene}_{png.name}")
         print(f"copied to {out}")

@@ -181,6 +181,49 @@ def wen_yu_terminal_velocity(
     return float(brentq(residual, 0.0, hi, xtol=1e-14, rtol=1e-12))
 
 
+# ------------------------------------------------------------- Wallis' criterion
+
+
+def harris_crighton_stress(
+    phi: float, p_solid: float, beta: float, alpha_packed: float, eps: float
+) -> float:
+    """MPPICFoam's HarrisCrighton particle stress [Pa]:
+    P phi^beta / max(a_p - phi, eps (1 - phi))."""
+    return p_solid * phi**beta / max(alpha_packed - phi, eps * (1.0 - phi))
+
+
+def harris_crighton_slope(
+    phi: float, p_solid: float, beta: float, alpha_packed: float, eps: float
+) -> float:
+    """d tau / d phi of :func:`harris_crighton_stress` [Pa], away from packing
+    (a_p - phi > eps (1 - phi)): tau (beta / phi + 1 / (a_p - phi))."""
+    if alpha_packed - phi <= eps * (1.0 - phi):
+        raise ValueError(f"phi = {phi:g} is in the packed limit of HarrisCrighton")
+    tau = harris_crighton_stress(phi, p_solid, beta, alpha_packed, eps)
+    return tau * (beta / phi + 1.0 / (alpha_packed - phi))
+
+
+def dynamic_wave_speed(phi: float, mat: Material, stress_slope: float) -> float:
+    """Wallis' dynamic (elastic) wave speed sqrt((d p_s / d phi) / rho_p) [m/s]."""
+    return math.sqrt(stress_slope / mat.rho_p)
+
+
+def kinematic_wave_speed(phi: float, d_p: float, mat: Material, *, h: float = 1e-5) -> float:
+    """Wallis' kinematic (continuity) wave speed d[phi (1 - phi) w] / d phi [m/s] of a
+    homogeneous suspension at ``phi`` (central difference of step ``h``).
+
+    phi (1 - phi) w is the solids' volume flux at zero mixture flux (v = (1 - phi) w), w the
+    uniform suspension's slip in Gidaspow's model B, the form DPMFoam and MPPICFoam solve: the
+    particles feel no pressure-gradient force, so OpenFOAM's Wen & Yu drag balances the weight
+    less the *gas* buoyancy at every phi (the slip the per-case check divides by).
+    """
+
+    def flux(f: float) -> float:
+        return f * (1.0 - f) * wen_yu_terminal_velocity(d_p, f, mat, model="B")
+
+    return (flux(phi + h) - flux(phi - h)) / (2.0 * h)
+
+
 # ------------------------------------------------------------------------ contacts
 
 

@@ -1,0 +1,169 @@
+"""The cost model against the solver's measured wall time, scene by scene, from the files
+committed under bench/figures/ (Snakemake's benchmark files of every chunk a scene's run took,
+copied there by ``bench/clusters_summary.py --copy``).
+
+    .venv/bin/python bench/cost_calibration.py [--figures bench/figures] [SCENE ...]
+
+Per scene and case: the measured wall and CPU seconds of the solver (all chunks, the first
+run's kept copies ``<scene>_first-run_benchmark_*`` included), ``coarsedrag cost``'s wall time
+without and with its safety factor, measured over model (without the factor: the convention
+in which "within 30 %" is judged; the factor is a margin for a queue's wall limit, not part of
+the estimate), and the per-particle-step figure that would have made the model exact (wall x
+tasks, the cell part at the model's cfd_cell_step_s taken out; per DPMFoam collision
+sub-cycle at the plan's count). A run whose CPU seconds are well below wall x tasks shared the
+machine with other work and is reported, not compared. The scene's configuration must still
+be the one the run was made with: a scene whose schedule changed after its committed run is
+reported as such (its case check's last snapshot, ``<scene>_<case>.json``, against the plan's).
+Per backend it prints the geometric mean of the measured figures, the value the model's
+figure is set from (``cost.*_particle_step_s`` in config/schema.yaml).
+No solver runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+from coarsedrag import config, cost
+from coarsedrag.cases.plan import plan_case
+
+ROOT = Path(__file__).resolve().parents[1]
+# A run whose solver had its cores to itself keeps them busy (2-rank MPI runs here: 0.91-0.96);
+# well below that, something else ran beside it and its wall time measures the machine's load.
+MIN_CPU_SHARE = 0.85
+
+
+def measured(figures: Path, scene: str, case: str) -> tuple[float, float, int]:
+    """Wall and CPU seconds of every chunk of ``case`` (no-op reruns, under 60 s, left out
+    where a first run's copies exist) and the number of chunk files read."""
+    files = sorted(figures.glob(f"{scene}_benchmark_{case}.chunk*.tsv"))
+    first = sorted(figures.glob(f"{scene}_first-run_benchmark_{case}.chunk*.tsv"))
+    tables = [pd.read_csv(f, sep="\t") for f in files]
+    if first:
+        tables = [t for t in tables if float(t["s"].sum()) >= 60.0]
+        tables += [pd.read_csv(f, sep="\t") for f in first]
+    if not tables:
+        return math.nan, math.nan, 0
+    rows = pd.concat(tables, ignore_index=True)
+    return float(rows["s"].sum()), float(rows["cpu_time"].sum()), len(tables)
+
+
+def schedule_changed(figures: Path, scene: str, case: str, p) -> str:
+    """A note when the committed case check's last snapshot is not the plan's last one (the
+    scene's schedule changed after the committed run), else ''."""
+    path = figures / f"{scene}_{case}.json"
+    if not path.is_file():
+        return ""
+    times = json.loads(path.read_text()).get("times") or []
+    end = p.snapshot_times[-1] if p.snapshot_times else None
+    if times and end is not None and not math.isclose(times[-1], end, rel_tol=1e-6):
+        return (
+            f"committed run ended at {times[-1]:.6g} s, the scene now plans {end:.6g} s: "
+            "its schedule changed since, not compared"
+        )
+    return ""
+
+
+def compare(figures: Path, scenes: list[str] | None = None) -> list[dict]:
+    """One row per committed (scene, case) run: measured against the model; ``stale`` set
+    (and no ratio) where the scene's schedule changed after the run."""
+    scenes = scenes or sorted(
+        {
+            f.name.split("_benchmark_")[0].removesuffix("_first-run")
+            for f in figures.glob("*_benchmark_*.tsv")
+        }
+    )
+    rows = []
+    for scene in scenes:
+        cfg = config.validate(config.load(scene))
+        par = {k: float(v) for k, v in cfg["cost"].items()}
+        backend = str(cfg["backend"])
+        tasks = int(cfg["solver"]["tasks"])
+        for case in config.cases(cfg):
+            wall, cpu, n = measured(figures, scene, case.name)
+            if n == 0:
+                continue
+            row = {"scene": scene, "case": case.name, "backend": backend, "chunks": n,
+                   "wall_s": wall, "cpu_s": cpu}  # fmt: skip
+            p = plan_case(case, cfg)
+            if stale := schedule_changed(figures, scene, case.name, p):
+                rows.append(row | {"stale": stale})
+                continue
+            if (busy := cpu / (wall * tasks)) < MIN_CPU_SHARE:
+                rows.append(
+                    row
+                    | {
+                        "stale": f"CPU-s / (wall x {tasks} tasks) = {busy:.2f} < {MIN_CPU_SHARE}: "
+                        "the solver shared the cores with other work, not a cost measurement"
+                    }
+                )
+                continue
+            est = cost.estimate(case, cfg, p)
+            model_s = est.wall_hours / par["safety"] * 3600.0
+            per = p.foam_subcycles if backend == "dpmfoam" else 1
+            cells = math.prod(case.shape)
+            implied = (wall * tasks - par["cfd_cell_step_s"] * cells * p.total_steps) / (
+                case.n_particles * p.total_steps * per
+            )
+            rows.append(
+                row
+                | {
+                    "model_s": model_s,
+                    "model_safety_s": est.wall_hours * 3600.0,
+                    "ratio": wall / model_s,
+                    "figure_model": cost.particle_step_s(par, backend),
+                    "figure_measured": implied,
+                }
+            )
+    return rows
+
+
+def suggested(rows: list[dict]) -> dict[str, tuple[float, int, float]]:
+    """Per backend: the geometric mean of the compared runs' measured figures, their number,
+    and the model's figure."""
+    out = {}
+    for backend in sorted({r["backend"] for r in rows if "ratio" in r}):
+        figs = [r["figure_measured"] for r in rows if "ratio" in r and r["backend"] == backend]
+        model = next(r["figure_model"] for r in rows if "ratio" in r and r["backend"] == backend)
+        out[backend] = (math.exp(sum(math.log(f) for f in figs) / len(figs)), len(figs), model)
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("scenes", nargs="*")
+    ap.add_argument("--figures", type=Path, default=ROOT / "bench" / "figures")
+    args = ap.parse_args(argv)
+    print(
+        "scene\tcase\tbackend\tchunks\twall_s\tcpu_s\tmodel_s\tmodel_safety_s\t"
+        "measured/model\tfigure_model\tfigure_measured"
+    )
+    worst = 0.0
+    rows = compare(args.figures, args.scenes)
+    for r in rows:
+        head = f"{r['scene']}\t{r['case']}\t{r['backend']}\t{r['chunks']}\t{r['wall_s']:.0f}\t"
+        head += f"{r['cpu_s']:.0f}"
+        if "stale" in r:
+            print(f"{head}\t{r['stale']}")
+            continue
+        worst = max(worst, abs(r["ratio"] - 1.0))
+        print(
+            f"{head}\t{r['model_s']:.0f}\t{r['model_safety_s']:.0f}\t{r['ratio']:.2f}\t"
+            f"{r['figure_model']:.2e}\t{r['figure_measured']:.2e}"
+        )
+    print(f"largest |measured/model - 1| (model without its safety factor): {worst:.0%}")
+    for backend, figs in sorted(suggested(rows).items()):
+        print(
+            f"{backend}: the geometric mean of the measured figures is {figs[0]:.2e} over "
+            f"{figs[1]} run(s); the model's is {figs[2]:.2e}"
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,69 @@
+"""The cost model against the committed runs (bench/cost_calibration.py): every scene whose
+solver benchmarks are committed under bench/figures and whose schedule is still the run's
+agrees with its measured wall time within 30 % without the safety factor (the issue's
+criterion); and on a made-up benchmark the figure the script reports as "measured" is the one
+that makes the model exact."""
+
+from __future__ import annotations
+
+import importlib.util
+import shutil
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from coarsedrag import config, cost
+
+ROOT = Path(__file__).resolve().parents[1]
+FIGURES = ROOT / "bench" / "figures"
+
+
+def load_script():
+    spec = importlib.util.spec_from_file_location(
+        "cost_calibration", ROOT / "bench/cost_calibration.py"
+    )
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_committed_runs_agree_with_the_cost_model_within_30_percent():
+    rows = load_script().compare(FIGURES)
+    compared = [r for r in rows if "ratio" in r]
+    assert {r["backend"] for r in compared} >= {"mppic", "dpmfoam"}, rows
+    assert len(compared) >= 4, rows
+    off = [(r["scene"], round(r["ratio"], 2)) for r in compared if abs(r["ratio"] - 1) > 0.3]
+    assert not off, f"measured / model (without safety) beyond 30 %: {off}"
+
+
+def test_the_measured_figure_makes_the_model_exact(tmp_path):
+    mod = load_script()
+    src = next(FIGURES.glob("clusters-2l_benchmark_*.tsv"))
+    row = mod.compare(FIGURES, ["clusters-2l"])[0]
+    # a benchmark 1.7x the committed one implies a figure that predicts it exactly
+    table = pd.read_csv(src, sep="\t")
+    table[["s", "cpu_time"]] *= 1.7
+    table.to_csv(tmp_path / src.name, sep="\t", index=False)
+    shutil.copy(FIGURES / "clusters-2l_d50_phi0.100.json", tmp_path)
+    scaled = mod.compare(tmp_path, ["clusters-2l"])[0]
+    assert scaled["wall_s"] == pytest.approx(1.7 * row["wall_s"])
+    assert scaled["ratio"] == pytest.approx(1.7 * row["ratio"])
+    # the figure it reports, put into the cost section, predicts the scaled wall time
+    cfg = config.load("clusters-2l")
+    cfg.setdefault("cost", {})["mppic_particle_step_s"] = scaled["figure_measured"]
+    cfg = config.validate(cfg)
+    est = cost.estimate_case(config.cases(cfg)[0], cfg)
+    assert est.wall_hours / float(cfg["cost"]["safety"]) * 3600 == pytest.approx(
+        scaled["wall_s"], rel=1e-9
+    )
+
+
+def test_a_run_beside_other_work_is_not_a_cost_measurement(tmp_path):
+    mod = load_script()
+    src = next(FIGURES.glob("clusters-2l_benchmark_*.tsv"))
+    table = pd.read_csv(src, sep="\t")
+    table["s"] *= 1.5  # the same CPU seconds over a longer wall time: cores shared
+    table.to_csv(tmp_path / src.name, sep="\t", index=False)
+    row = mod.compare(tmp_path, ["clusters-2l"])[0]
+    assert "ratio" not in row and "shared the cores" in row["stale"]
