@@ -1,0 +1,125 @@
+"""The particle-phase controls of the MP-PIC set-up, side by side from committed files: the
+`clusters-small` scene (pSolid 0.1 Pa) and the same case with a stiffer HarrisCrighton stress
+(bench/mppic-psolid*.yaml overlays), each run through the whole workflow, beside DPMFoam in the
+same box (`clusters-dem`, contacts: the judge). Per MP-PIC run: Wallis'
+ratio of the stress's dynamic wave speed to the kinematic one at <phi> (bench/wave_speeds.py),
+the heterogeneity over its snapshots (the case check: std of phi at the grid and after 3, 5,
+7-cell filters over the Poisson value, the noise-removed structure lengths across and along
+gravity, the domain-mean slip over Wen & Yu), whether the slip was steady, and the Eulerian
+and Lagrangian corrections (model B) in the phi_f bin holding <phi> = 0.1 at 9, 15, 21 d_p.
+
+    .venv/bin/python bench/psolid_controls.py [--figures bench/figures] [PREFIX ...]
+
+PREFIX defaults to every committed ``clusters-small*`` run that has a case check and a
+corrections table. No solver runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+from coarsedrag import config, physics
+
+ROOT = Path(__file__).resolve().parents[1]
+CASE = "d50_phi0.100"
+
+
+def span(values: list[float]) -> str:
+    return f"{min(values):.2f}-{max(values):.2f}"
+
+
+def scene_config(prefix: str) -> dict:
+    """The validated configuration of a committed run: the scene, or the scene with the
+    bench/mppic-<suffix>.yaml overlay its name carries."""
+    cfg = config.load("clusters-small")
+    if prefix != "clusters-small":
+        overlay = ROOT / "bench" / f"mppic-{prefix.removeprefix('clusters-small-')}.yaml"
+        cfg = config.merge(cfg, config.load_yaml(overlay))
+    return config.validate(cfg)
+
+
+def wallis_line(mp: dict) -> str:
+    """pSolid and Wallis' c_d / c_k at <phi> = 0.1, 50 um."""
+    mat = physics.Material()
+    phi, d_p = 0.1, 50e-6
+    slope = physics.harris_crighton_slope(
+        phi, mp["p_solid"], mp["beta"], mp["alpha_packed"], mp["eps"]
+    )
+    ratio = physics.dynamic_wave_speed(phi, mat, slope) / physics.kinematic_wave_speed(
+        phi, d_p, mat
+    )
+    return f"MPPICFoam, pSolid {mp['p_solid']:g} Pa, Wallis c_d/c_k {ratio:.2f}"
+
+
+def describe(figures: Path, prefix: str) -> None:
+    check = json.loads((figures / f"{prefix}_{CASE}.json").read_text())
+    het = check["heterogeneity"]
+    if prefix == "clusters-dem":
+        model = "DPMFoam, Hertz contacts (the DEM judge in the same box)"
+    else:
+        model = wallis_line(scene_config(prefix)["solver"]["mppic"])
+    tau = 1500.0 * 50e-6**2 / (18 * 1.8e-5)  # Stokes tau_p of the 50 um case
+    print(
+        f"== {prefix}: {model}; {len(het)} snapshots at "
+        f"{het[0]['time'] / tau:.0f}-{het[-1]['time'] / tau:.0f} tau_p"
+    )
+    grid = [h["phi_std"] / h["phi_std_poisson"] for h in het]
+    filt = {
+        w: [f["ratio"] for h in het for f in h["filtered"] if f["width"] == w] for w in (3, 5, 7)
+    }
+    print(
+        f"   std/Poisson: grid {span(grid)}, "
+        + ", ".join(f"{w} cells {span(v)}" for w, v in filt.items())
+    )
+    print(
+        f"   structure (noise removed, cells): across "
+        f"{span([h['structure_lateral_cells'] for h in het])}, along gravity "
+        f"{span([h['structure_vertical_cells'] for h in het])}; slip / Wen & Yu "
+        f"{span([h['slip_over_wen_yu'] for h in het])}; steady {check['steady']} (drift "
+        f"{100 * check['drift']:.1f} %), largest Courant {check['courant_max']:.2f}"
+    )
+    corr = pd.read_csv(figures / f"{prefix}_corrections.csv")
+    sel = corr[
+        (corr.form == "B")
+        & (corr.n_p == 1)
+        & (corr.phi_lo <= 0.1)
+        & (corr.phi_hi > 0.1)
+        & corr.filter_dp.isin([9.0, 15.0, 21.0])
+        & corr.method.isin(["eulerian", "lagrangian"])
+    ]
+    for method, rows in sel.groupby("method"):
+        parts = [
+            f"{r.filter_dp:g} d_p {r.ratio:.3f} [{r.ratio_lo:.3f}, {r.ratio_hi:.3f}]"
+            + ("" if r.reliable else " (unreliable)")
+            for r in rows.itertuples()
+        ]
+        base = ", ".join(f"{r.baseline:.3f}" for r in rows.itertuples())
+        print(
+            f"   {method} at phi_f {rows.phi_lo.iloc[0]:g}-{rows.phi_hi.iloc[0]:g}: "
+            + "; ".join(parts)
+            + f" (baseline {base})"
+        )
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("prefixes", nargs="*")
+    ap.add_argument("--figures", type=Path, default=ROOT / "bench" / "figures")
+    args = ap.parse_args(argv)
+    prefixes = args.prefixes or ["clusters-dem"] + sorted(
+        p.name.removesuffix(f"_{CASE}.json")
+        for p in args.figures.glob(f"clusters-small*_{CASE}.json")
+        if (args.figures / p.name.replace(f"_{CASE}.json", "_corrections.csv")).is_file()
+    )
+    for prefix in prefixes:
+        describe(args.figures, prefix)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
