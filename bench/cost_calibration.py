@@ -54,17 +54,20 @@ def measured(figures: Path, scene: str, case: str) -> tuple[float, float, int]:
 
 
 def schedule_changed(figures: Path, scene: str, case: str, p) -> str:
-    """A note when the committed case check's last snapshot is not the plan's last one (the
-    scene's schedule changed after the committed run), else ''."""
+    """A note when the committed case check's snapshot times are not the plan's (the scene's
+    schedule changed after the committed run) or there is no check to tell, else ''."""
     path = figures / f"{scene}_{case}.json"
     if not path.is_file():
-        return ""
+        return f"no committed case check ({path.name}): the run's schedule is unknown, not compared"
     times = json.loads(path.read_text()).get("times") or []
-    end = p.snapshot_times[-1] if p.snapshot_times else None
-    if times and end is not None and not math.isclose(times[-1], end, rel_tol=1e-6):
+    planned = list(p.snapshot_times)
+    if len(times) != len(planned) or not all(
+        math.isclose(a, b, rel_tol=1e-6) for a, b in zip(times, planned, strict=True)
+    ):
         return (
-            f"committed run ended at {times[-1]:.6g} s, the scene now plans {end:.6g} s: "
-            "its schedule changed since, not compared"
+            f"committed run's {len(times)} snapshots end at {times[-1] if times else 0:.6g} s, the "
+            f"scene now plans {len(planned)} ending at {planned[-1]:.6g} s: its schedule "
+            "changed since, not compared"
         )
     return ""
 
@@ -105,10 +108,9 @@ def compare(figures: Path, scenes: list[str] | None = None) -> list[dict]:
                 continue
             est = cost.estimate(case, cfg, p)
             model_s = est.wall_hours / par["safety"] * 3600.0
-            per = p.foam_subcycles if backend == "dpmfoam" else 1
-            cells = math.prod(case.shape)
-            implied = (wall * tasks - par["cfd_cell_step_s"] * cells * p.total_steps) / (
-                case.n_particles * p.total_steps * per
+            # the model's own step counts: DEM steps are DPMFoam's sub-cycles, cfdem's DEM steps
+            implied = (wall * tasks - par["cfd_cell_step_s"] * est.cells * est.cfd_steps) / (
+                est.n_particles * est.dem_steps
             )
             rows.append(
                 row

@@ -7,7 +7,8 @@ interpolated in log Fr_p; outside that range: the nearest end, said so).
 
     .venv/bin/python bench/froude_dependence.py [results/clusters results/clusters-fr88 ...]
 
-Reads each scene's summary.json (its ``kappa`` and ``beyond`` entries). With two or more
+Reads each scene's summary.json (its ``kappa`` and ``beyond`` entries), from a results
+directory or a committed copy (``bench/figures/<scene>_summary.json``). With two or more
 Froude numbers it prints, per common filter width in d_p, the ratio of K between the
 largest and the smallest Fr_p beside the ratio of the fitted kappa: a dynamic procedure that
 captured the Froude dependence would move by the same factor.
@@ -43,7 +44,7 @@ def paper_kappa(fr: float) -> tuple[float, str]:
 
 def scene_rows(res: Path) -> tuple[dict[str, object] | None, pd.DataFrame]:
     """(the fitted kappa row, the dynamic-K rows) of one scene, or (None, empty)."""
-    path = res / "summary.json"
+    path = res if res.is_file() else res / "summary.json"  # a results dir or a committed copy
     if not path.is_file():
         print(f"{res}: no summary.json (the scene has not run to its end): skipped")
         return None, pd.DataFrame()
@@ -54,7 +55,7 @@ def scene_rows(res: Path) -> tuple[dict[str, object] | None, pd.DataFrame]:
         return None, pd.DataFrame()
     fitted = beyond["dynamic_kappa"].get("fitted_kappa", [])
     dyn = pd.DataFrame(beyond["dynamic_kappa"]["per_width"])
-    dyn.insert(0, "scene", res.name)
+    dyn.insert(0, "scene", res.name.removesuffix("_summary.json"))
     return (fitted[0] if fitted else None), dyn
 
 
@@ -74,7 +75,8 @@ def main() -> int:
             continue
         fr = float(dyn["Fr_p"].iloc[0]) if len(dyn) else float(fit["Fr_p"])  # type: ignore[index,arg-type]
         paper, note = paper_kappa(fr)
-        box = box_lengths(res.name)  # (v_t^2/g, d_p) across, once per scene
+        name = res.name.removesuffix("_summary.json")
+        box = box_lengths(name)  # (v_t^2/g, d_p) across, once per scene
         kap = (
             f"{fit['kappa']:.3g} [{fit['kappa_lo']:.3g}, {fit['kappa_hi']:.3g}]"
             f" ({'baseline-divided' if fit.get('baseline_divided') else 'raw'})"
@@ -82,7 +84,7 @@ def main() -> int:
             else "none (no reliable Delta_f -> infinity bins)"
         )
         print(
-            f"\n== {res.name}: Fr_p = {fr:.1f}, box {box[0]:.2f} v_t^2/g across; "
+            f"\n== {name}: Fr_p = {fr:.1f}, box {box[0]:.2f} v_t^2/g across; "
             f"fitted kappa {kap}; paper {paper:.2f}{note}"
         )
         if len(dyn):
@@ -99,7 +101,7 @@ def main() -> int:
                     print(f"  K per phi^ bin at {r['filter_dp']:g} d_p: " + ", ".join(
                         f"{b['phi_lo']:g}-{b['phi_hi']:g}: {b['K']:.3g} ({b['weight']:.0%})"
                         for b in bins))  # fmt: skip
-        per_scene.append((fr, fit, dyn, box, res.name))
+        per_scene.append((fr, fit, dyn, box, name))
     if len(per_scene) < 2:
         print(
             "\nOne scene only: whether the dynamic K follows the Froude dependence "

@@ -50,9 +50,7 @@ def wallis_line(mp: dict) -> str:
     slope = physics.harris_crighton_slope(
         phi, mp["p_solid"], mp["beta"], mp["alpha_packed"], mp["eps"]
     )
-    ratio = physics.dynamic_wave_speed(phi, mat, slope) / physics.kinematic_wave_speed(
-        phi, d_p, mat
-    )
+    ratio = physics.dynamic_wave_speed(mat, slope) / physics.kinematic_wave_speed(phi, d_p, mat)
     return f"MPPICFoam, pSolid {mp['p_solid']:g} Pa, Wallis c_d/c_k {ratio:.2f}"
 
 
@@ -63,7 +61,8 @@ def describe(figures: Path, prefix: str) -> None:
         model = "DPMFoam, Hertz contacts (the DEM judge in the same box)"
     else:
         model = wallis_line(scene_config(prefix)["solver"]["mppic"])
-    tau = 1500.0 * 50e-6**2 / (18 * 1.8e-5)  # Stokes tau_p of the 50 um case
+    mat = physics.Material()
+    tau = physics.stokes_relaxation_time(50e-6, mat.rho_p, mat.mu_g)  # the 50 um case
     print(
         f"== {prefix}: {model}; {len(het)} snapshots at "
         f"{het[0]['time'] / tau:.0f}-{het[-1]['time'] / tau:.0f} tau_p"

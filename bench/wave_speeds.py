@@ -5,11 +5,11 @@ suspension, per particle size, <phi> and pSolid (the README's "Clusters with MP-
     .venv/bin/python bench/wave_speeds.py [--d-p 50e-6 75e-6] [--phi 0.05 0.1 0.2]
                                           [--p-solid 10 1 0.1]
 
-Uniform fluidization is stable where the dynamic wave outruns the kinematic one (c_d > |c_k|;
-c_k changes sign at the solids flux's maximum, near phi = 0.18 here):
-c_d = sqrt((d tau / d phi) / rho_p) with tau = pSolid phi^beta / max(a_p - phi, eps (1 - phi)),
-c_k = d[phi (1 - phi) w] / d phi with w the uniform suspension's slip in OpenFOAM's model-B
-Wen & Yu drag against the gas buoyancy (coarsedrag.physics). The material is the paper's
+Uniform fluidization is stable where the dynamic wave outruns the kinematic one (c_d > c_k),
+both relative to the particles: c_d = sqrt((d tau / d phi) / rho_p) with tau = pSolid phi^beta
+/ max(a_p - phi, eps (1 - phi)), c_k = phi |dU/dphi| with U = (1 - phi) w the gas's superficial
+velocity relative to the particles, w the uniform suspension's slip with OpenFOAM's Wen & Yu
+drag against the gas buoyancy (coarsedrag.physics.kinematic_wave_speed). The material is the paper's
 Table 1 (config/config.yaml's defaults); beta, alpha_packed and eps are the project's defaults
 for solver.mppic. Pure arithmetic: no solver runs.
 """
@@ -43,7 +43,7 @@ def main(argv: list[str] | None = None) -> int:
         f"HarrisCrighton beta {mp['beta']:g}, alpha_packed {mp['alpha_packed']:g}, eps "
         f"{mp['eps']:g}; rho_p {mat.rho_p:g} kg/m^3, model-B Wen & Yu, gas buoyancy"
     )
-    print("d_p_um\tphi\tslip_m_s\tc_k_m_s\tp_solid_Pa\tdtau_dphi_Pa\tc_d_m_s\tc_d/|c_k|\tWallis")
+    print("d_p_um\tphi\tslip_m_s\tc_k_m_s\tp_solid_Pa\tdtau_dphi_Pa\tc_d_m_s\tc_d/c_k\tWallis")
     for d_p in args.d_p:
         for phi in args.phi:
             w = physics.wen_yu_terminal_velocity(d_p, phi, mat, model="B")
@@ -52,11 +52,11 @@ def main(argv: list[str] | None = None) -> int:
                 slope = physics.harris_crighton_slope(
                     phi, p_solid, mp["beta"], mp["alpha_packed"], mp["eps"]
                 )
-                c_d = physics.dynamic_wave_speed(phi, mat, slope)
-                verdict = "stable" if c_d > abs(c_k) else "unstable"
+                c_d = physics.dynamic_wave_speed(mat, slope)
+                verdict = "stable" if c_d > c_k else "unstable"
                 print(
                     f"{d_p * 1e6:g}\t{phi:g}\t{w:.4f}\t{c_k:.4f}\t{p_solid:g}\t{slope:.3g}\t"
-                    f"{c_d:.4f}\t{c_d / abs(c_k):.2f}\t{verdict}"
+                    f"{c_d:.4f}\t{c_d / c_k:.2f}\t{verdict}"
                 )
     return 0
 

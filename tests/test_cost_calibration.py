@@ -65,5 +65,36 @@ def test_a_run_beside_other_work_is_not_a_cost_measurement(tmp_path):
     table = pd.read_csv(src, sep="\t")
     table["s"] *= 1.5  # the same CPU seconds over a longer wall time: cores shared
     table.to_csv(tmp_path / src.name, sep="\t", index=False)
+    shutil.copy(FIGURES / "clusters-2l_d50_phi0.100.json", tmp_path)
     row = mod.compare(tmp_path, ["clusters-2l"])[0]
     assert "ratio" not in row and "shared the cores" in row["stale"]
+
+
+def test_the_measured_dem_figure_makes_the_model_exact(tmp_path):
+    # DPMFoam: the figure is per particle and collision sub-cycle (the plan's count), over every
+    # chunk of the run, the first run's kept copies included
+    mod = load_script()
+    for src in FIGURES.glob("clusters-dem_*benchmark_*.tsv"):
+        table = pd.read_csv(src, sep="\t")
+        table[["s", "cpu_time"]] *= 1.3
+        table.to_csv(tmp_path / src.name, sep="\t", index=False)
+    shutil.copy(FIGURES / "clusters-dem_d50_phi0.100.json", tmp_path)
+    row = mod.compare(FIGURES, ["clusters-dem"])[0]
+    scaled = mod.compare(tmp_path, ["clusters-dem"])[0]
+    assert scaled["chunks"] == row["chunks"] >= 5
+    assert scaled["wall_s"] == pytest.approx(1.3 * row["wall_s"])
+    cfg = config.load("clusters-dem")
+    cfg["cost"]["dpmfoam_particle_step_s"] = scaled["figure_measured"]
+    cfg = config.validate(cfg)
+    est = cost.estimate_case(config.cases(cfg)[0], cfg)
+    assert est.wall_hours / float(cfg["cost"]["safety"]) * 3600 == pytest.approx(
+        scaled["wall_s"], rel=1e-9
+    )
+
+
+def test_a_run_without_its_case_check_is_not_compared(tmp_path):
+    mod = load_script()
+    src = next(FIGURES.glob("clusters-2l_benchmark_*.tsv"))
+    shutil.copy(src, tmp_path)
+    row = mod.compare(tmp_path, ["clusters-2l"])[0]
+    assert "ratio" not in row and "no committed case check" in row["stale"]

@@ -153,14 +153,14 @@ def test_model_b_terminal_velocity_balances_openfoams_drag_and_is_slower():
 
 def test_kinematic_wave_speed_has_the_stokes_limit_of_model_b():
     # Stokes drag with OpenFOAM's eps^-3.65 gives w = v_St (1 - phi)^3.65 against the gas
-    # buoyancy, so d[phi (1 - phi) w]/d phi = v_St (1 - phi)^3.65 (1 - 5.65 phi): at 5 um
+    # buoyancy: Richardson & Zaki with n = 4.65, U = (1 - phi) w = v_St (1 - phi)^4.65, so the
+    # speed relative to the particles is phi |dU/dphi| = 4.65 v_St phi (1 - phi)^3.65; at 5 um
     # Re ~ 4e-4 and the Schiller-Naumann term is under 1e-3.
     d_p = 5e-6
     v_st = physics.stokes_terminal_velocity(d_p, MAT.rho_p, MAT.rho_g, MAT.mu_g, MAT.gravity)
     for phi in (0.02, 0.1, 0.3):
-        expected = v_st * (1 - phi) ** 3.65 * (1 - 5.65 * phi)
-        got = physics.kinematic_wave_speed(phi, d_p, MAT)
-        assert got == pytest.approx(expected, rel=2e-3, abs=1e-3 * v_st)
+        expected = 4.65 * v_st * phi * (1 - phi) ** 3.65
+        assert physics.kinematic_wave_speed(phi, d_p, MAT) == pytest.approx(expected, rel=2e-3)
 
 
 def test_harris_crighton_slope_is_the_stress_derivative():
@@ -175,6 +175,6 @@ def test_harris_crighton_slope_is_the_stress_derivative():
     # the estimate: 4.4 Pa at phi = 0.1 with pSolid 10 Pa, a wave speed of 0.054 m/s
     slope = physics.harris_crighton_slope(0.1, *args)
     assert slope == pytest.approx(4.4, rel=1e-12)
-    assert physics.dynamic_wave_speed(0.1, MAT, slope) == pytest.approx(0.0542, abs=1e-4)
+    assert physics.dynamic_wave_speed(MAT, slope) == pytest.approx(0.0542, abs=1e-4)
     with pytest.raises(ValueError, match="packed"):
         physics.harris_crighton_slope(0.6, *args)

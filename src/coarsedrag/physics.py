@@ -203,25 +203,30 @@ def harris_crighton_slope(
     return tau * (beta / phi + 1.0 / (alpha_packed - phi))
 
 
-def dynamic_wave_speed(phi: float, mat: Material, stress_slope: float) -> float:
-    """Wallis' dynamic (elastic) wave speed sqrt((d p_s / d phi) / rho_p) [m/s]."""
+def dynamic_wave_speed(mat: Material, stress_slope: float) -> float:
+    """Wallis' dynamic (elastic) wave speed sqrt((d p_s / d phi) / rho_p) [m/s], relative to
+    the particles."""
     return math.sqrt(stress_slope / mat.rho_p)
 
 
 def kinematic_wave_speed(phi: float, d_p: float, mat: Material, *, h: float = 1e-5) -> float:
-    """Wallis' kinematic (continuity) wave speed d[phi (1 - phi) w] / d phi [m/s] of a
-    homogeneous suspension at ``phi`` (central difference of step ``h``).
+    """Wallis' kinematic (continuity) wave speed of a homogeneous suspension at ``phi``,
+    relative to the particles [m/s]: phi |dU/dphi| with U = (1 - phi) w the gas's superficial
+    velocity relative to them (Wallis' (1 - eps) dU/deps; central difference of step ``h``).
 
-    phi (1 - phi) w is the solids' volume flux at zero mixture flux (v = (1 - phi) w), w the
-    uniform suspension's slip in Gidaspow's model B, the form DPMFoam and MPPICFoam solve: the
-    particles feel no pressure-gradient force, so OpenFOAM's Wen & Yu drag balances the weight
-    less the *gas* buoyancy at every phi (the slip the per-case check divides by).
+    Frame-independent, as the dynamic speed it is compared with: in the frame of zero mixture
+    volume flux the wave runs at d[phi (1 - phi) w]/dphi and the particles at (1 - phi) w, and
+    the difference is phi d[(1 - phi) w]/dphi. w is the uniform suspension's slip with the
+    forces DPMFoam and MPPICFoam apply (OpenFOAM's Wen & Yu drag, gravity with the *gas*
+    buoyancy, no pressure-gradient force on the particles: model-B-style), the slip the
+    per-case check divides by. With Richardson & Zaki's U = v_t (1 - phi)^n it is
+    n v_t phi (1 - phi)^(n-1).
     """
 
-    def flux(f: float) -> float:
-        return f * (1.0 - f) * wen_yu_terminal_velocity(d_p, f, mat, model="B")
+    def superficial(f: float) -> float:
+        return (1.0 - f) * wen_yu_terminal_velocity(d_p, f, mat, model="B")
 
-    return (flux(phi + h) - flux(phi - h)) / (2.0 * h)
+    return phi * abs(superficial(phi + h) - superficial(phi - h)) / (2.0 * h)
 
 
 # ------------------------------------------------------------------------ contacts
