@@ -28,6 +28,16 @@ def load_script():
     return mod
 
 
+def predicted_wall_s(scene: str, backend: str, figure: float) -> float:
+    """The cost model's wall seconds without its safety factor with ``figure`` as the
+    backend's particle-step figure."""
+    cfg = config.load(scene)
+    cfg.setdefault("cost", {})[f"{backend}_particle_step_s"] = figure
+    cfg = config.validate(cfg)
+    est = cost.estimate_case(config.cases(cfg)[0], cfg)
+    return est.wall_hours / float(cfg["cost"]["safety"]) * 3600
+
+
 def test_committed_runs_agree_with_the_cost_model_within_30_percent():
     rows = load_script().compare(FIGURES)
     compared = [r for r in rows if "ratio" in r]
@@ -50,11 +60,7 @@ def test_the_measured_figure_makes_the_model_exact(tmp_path):
     assert scaled["wall_s"] == pytest.approx(1.7 * row["wall_s"])
     assert scaled["ratio"] == pytest.approx(1.7 * row["ratio"])
     # the figure it reports, put into the cost section, predicts the scaled wall time
-    cfg = config.load("clusters-2l")
-    cfg.setdefault("cost", {})["mppic_particle_step_s"] = scaled["figure_measured"]
-    cfg = config.validate(cfg)
-    est = cost.estimate_case(config.cases(cfg)[0], cfg)
-    assert est.wall_hours / float(cfg["cost"]["safety"]) * 3600 == pytest.approx(
+    assert predicted_wall_s("clusters-2l", "mppic", scaled["figure_measured"]) == pytest.approx(
         scaled["wall_s"], rel=1e-9
     )
 
@@ -83,11 +89,7 @@ def test_the_measured_dem_figure_makes_the_model_exact(tmp_path):
     scaled = mod.compare(tmp_path, ["clusters-dem"])[0]
     assert scaled["chunks"] == row["chunks"] >= 5
     assert scaled["wall_s"] == pytest.approx(1.3 * row["wall_s"])
-    cfg = config.load("clusters-dem")
-    cfg["cost"]["dpmfoam_particle_step_s"] = scaled["figure_measured"]
-    cfg = config.validate(cfg)
-    est = cost.estimate_case(config.cases(cfg)[0], cfg)
-    assert est.wall_hours / float(cfg["cost"]["safety"]) * 3600 == pytest.approx(
+    assert predicted_wall_s("clusters-dem", "dpmfoam", scaled["figure_measured"]) == pytest.approx(
         scaled["wall_s"], rel=1e-9
     )
 
