@@ -34,3 +34,17 @@ def test_only_closures_are_judged():
 def test_the_papers_boxes_are_box_limited_above_75_um():
     flagged = {w.split(":")[1].strip() for w in box_warnings(config.load("paper"))}
     assert flagged == {f"d{d}_phi{p}" for d in (150, 300) for p in ("0.020", "0.100", "0.200")}
+
+
+def test_the_physics_summary_names_the_forces_each_backend_applies():
+    # DPMFoam and MPPICFoam: OpenFOAM's WenYuDrag and gravity, no pressure-gradient force on
+    # the particles (model B); CFDEMcoupling as set up: model A with gradPForce
+    for backend in ("dpmfoam", "mppic"):
+        cfg = config.load("smoke")
+        cfg["backend"] = backend
+        drag = next(x for x in scene.physics_summary(config.validate(cfg)) if x.startswith("drag"))
+        assert "model B" in drag and "no pressure-gradient force" in drag, drag
+    cfg = config.load("paper")
+    cfg["backend"] = "cfdem"
+    drag = next(x for x in scene.physics_summary(config.validate(cfg)) if x.startswith("drag"))
+    assert "model A" in drag and "gradPForce" in drag, drag

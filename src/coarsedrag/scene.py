@@ -35,10 +35,17 @@ def physics_summary(cfg: Mapping[str, Any]) -> list[str]:
     lines = [
         "gas: incompressible, laminar, fully periodic box, mean pressure gradient = mixture weight"
     ]
-    lines.append(
-        "drag: Wen & Yu (Schiller-Naumann C_d, voidage exponent -1.65), gravity, "
-        "pressure-gradient force"
-    )
+    if backend == "cfdem":
+        lines.append(
+            "drag: Wen & Yu model A (Schiller-Naumann C_d, voidage exponent -1.65 per particle), "
+            "gravity, pressure-gradient force on the particles (gradPForce)"
+        )
+    else:
+        lines.append(
+            "drag: OpenFOAM's WenYuDrag, model B (Schiller-Naumann C_d, voidage exponent -2.65 "
+            "per particle), gravity with the gas buoyancy; no pressure-gradient force on the "
+            "particles (the gas carries it)"
+        )
     if backend == "mppic":
         mp = solver["mppic"]
         lines.append(
