@@ -38,6 +38,16 @@ def predicted_wall_s(scene: str, backend: str, figure: float) -> float:
     return est.wall_hours / float(cfg["cost"]["safety"]) * 3600
 
 
+def scaled_copy(dest: Path, scene: str, factor: float, columns=("s", "cpu_time")) -> None:
+    """Every committed benchmark of ``scene`` (first-run copies included) with ``columns``
+    multiplied by ``factor``, and its case check, into ``dest``."""
+    for src in FIGURES.glob(f"{scene}_*benchmark_*.tsv"):
+        table = pd.read_csv(src, sep="\t")
+        table[list(columns)] *= factor
+        table.to_csv(dest / src.name, sep="\t", index=False)
+    shutil.copy(FIGURES / f"{scene}_d50_phi0.100.json", dest)
+
+
 def test_committed_runs_agree_with_the_cost_model_within_30_percent():
     rows = load_script().compare(FIGURES)
     compared = [r for r in rows if "ratio" in r]
@@ -49,13 +59,9 @@ def test_committed_runs_agree_with_the_cost_model_within_30_percent():
 
 def test_the_measured_figure_makes_the_model_exact(tmp_path):
     mod = load_script()
-    src = next(FIGURES.glob("clusters-2l_benchmark_*.tsv"))
     row = mod.compare(FIGURES, ["clusters-2l"])[0]
     # a benchmark 1.7x the committed one implies a figure that predicts it exactly
-    table = pd.read_csv(src, sep="\t")
-    table[["s", "cpu_time"]] *= 1.7
-    table.to_csv(tmp_path / src.name, sep="\t", index=False)
-    shutil.copy(FIGURES / "clusters-2l_d50_phi0.100.json", tmp_path)
+    scaled_copy(tmp_path, "clusters-2l", 1.7)
     scaled = mod.compare(tmp_path, ["clusters-2l"])[0]
     assert scaled["wall_s"] == pytest.approx(1.7 * row["wall_s"])
     assert scaled["ratio"] == pytest.approx(1.7 * row["ratio"])
@@ -67,11 +73,7 @@ def test_the_measured_figure_makes_the_model_exact(tmp_path):
 
 def test_a_run_beside_other_work_is_not_a_cost_measurement(tmp_path):
     mod = load_script()
-    src = next(FIGURES.glob("clusters-2l_benchmark_*.tsv"))
-    table = pd.read_csv(src, sep="\t")
-    table["s"] *= 1.5  # the same CPU seconds over a longer wall time: cores shared
-    table.to_csv(tmp_path / src.name, sep="\t", index=False)
-    shutil.copy(FIGURES / "clusters-2l_d50_phi0.100.json", tmp_path)
+    scaled_copy(tmp_path, "clusters-2l", 1.5, ["s"])  # the same CPU-s over more wall: shared
     row = mod.compare(tmp_path, ["clusters-2l"])[0]
     assert "ratio" not in row and "shared the cores" in row["stale"]
 
@@ -80,11 +82,7 @@ def test_the_measured_dem_figure_makes_the_model_exact(tmp_path):
     # DPMFoam: the figure is per particle and collision sub-cycle (the plan's count), over every
     # chunk of the run, the first run's kept copies included
     mod = load_script()
-    for src in FIGURES.glob("clusters-dem_*benchmark_*.tsv"):
-        table = pd.read_csv(src, sep="\t")
-        table[["s", "cpu_time"]] *= 1.3
-        table.to_csv(tmp_path / src.name, sep="\t", index=False)
-    shutil.copy(FIGURES / "clusters-dem_d50_phi0.100.json", tmp_path)
+    scaled_copy(tmp_path, "clusters-dem", 1.3)
     row = mod.compare(FIGURES, ["clusters-dem"])[0]
     scaled = mod.compare(tmp_path, ["clusters-dem"])[0]
     assert scaled["chunks"] == row["chunks"] >= 5
