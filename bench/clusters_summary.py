@@ -4,6 +4,10 @@ the corrections at the widest filter against the baseline, Eulerian against Lagr
 n_p dependence, the Delta_f -> infinity values against the paper's 1 - 3.1 h(phi) and kappa.
 
     .venv/bin/python bench/clusters_summary.py [results/clusters] [--copy bench/figures]
+                                               [--variants-only]
+
+``--variants-only`` prints only the tradeoff's run variants (a DEM scene's MP-PIC twin:
+heterogeneity and Eulerian correction), which need not have the scene's own run beside them.
 
 ``--copy`` also copies the small outputs (summary.json, the check JSON, the analysis CSVs,
 the solver's benchmark files, the closure and beyond outputs, the figures) to that
@@ -229,18 +233,40 @@ def heterogeneity_row(h: dict) -> str:
             f"{h['pinned_to_jump']}")  # fmt: skip
 
 
-def variant_heterogeneity(res: Path) -> None:
+def variant_heterogeneity(res: Path, copy: Path | None = None) -> None:
     """The heterogeneity of each ``run`` variant of the scene's tradeoff (e.g. the MP-PIC twin
-    of a DEM scene), from its own snapshots: the same measures as the case check's."""
+    of a DEM scene), from its own snapshots: the same measures as the case check's; and its
+    Eulerian correction (model B) at phi_f ~ 0.1 per width from its own analysis. ``copy``:
+    the variant's correction table goes there as ``<scene>_tradeoff_<variant>_corrections.csv``.
+    """
     from coarsedrag import snapshot, structure
 
     for path in sorted((res / "tradeoff").glob("*/snapshots.json")):
         info = json.loads(path.read_text())
         if info.get("failed") or not info.get("snapshots"):
             continue
-        print(f"== tradeoff variant {path.parent.name}: heterogeneity of its snapshots")
+        variant = path.parent
+        print(f"== tradeoff variant {variant.name}: heterogeneity of its snapshots")
         for snap_path in info["snapshots"]:
             print(heterogeneity_row(structure.heterogeneity(snapshot.read(snap_path))))
+        table = variant / "analysis" / "corrections.csv"
+        if not table.is_file():
+            continue
+        c = pd.read_csv(table)
+        at = c[(c["method"] == "eulerian") & (c["form"] == "B") & (c["phi_lo"] <= 0.1)]
+        at = at[(at["phi_hi"] > 0.1) & at["reliable"].astype(bool)].sort_values("filter_dp")
+        print(
+            f"tradeoff variant {variant.name}: Eulerian (model B) at phi_f ~ 0.1: "
+            + ", ".join(
+                f"{w:g} d_p {r:.3f} [{lo:.3f}, {hi:.3f}]"
+                for w, r, lo, hi in zip(
+                    at["filter_dp"], at["ratio"], at["ratio_lo"], at["ratio_hi"], strict=True
+                )
+            )
+        )
+        if copy is not None:
+            copy.mkdir(parents=True, exist_ok=True)
+            shutil.copy(table, copy / f"{res.name}_tradeoff_{variant.name}_corrections.csv")
 
 
 def main() -> int:
@@ -255,9 +281,17 @@ def main() -> int:
         default=None,
         help="benchmark TSVs of the chunks a run had before it was extended (kept copies)",
     )
+    ap.add_argument(
+        "--variants-only",
+        action="store_true",
+        help="only the tradeoff's run variants (the scene's own run need not be there)",
+    )
     args = ap.parse_args()
     res = args.results
     scene = res.name
+    if args.variants_only:
+        variant_heterogeneity(res, args.copy)
+        return 0
     summary = json.loads((res / "summary.json").read_text())
     checks = sorted((res / "checks").glob("*.json"))
     benchmarks: list[Path] = []
@@ -274,7 +308,7 @@ def main() -> int:
         step_cost(res, info["case"], args.window_tau)
         drive_corrections(res, info["case"])
         benchmarks += solver_cost(res, info["case"], args.earlier)
-    variant_heterogeneity(res)
+    variant_heterogeneity(res, args.copy)
     corr = pd.read_csv(res / "analysis" / "corrections.csv")
     base = pd.read_csv(res / "analysis" / "baseline.csv")
     for form in ("B", "A"):

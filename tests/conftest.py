@@ -20,25 +20,12 @@ def have_openfoam() -> bool:
 needs_openfoam = pytest.mark.skipif(not have_openfoam(), reason="OpenFOAM (DPMFoam) not installed")
 
 
-def smoke_template(
-    directory, *, tasks: int, schedule: dict, domain: dict | None = None, solver: dict | None = None
-):
-    """The smoke case (its box changed by ``domain``, its solver settings by ``solver``) with
-    ``schedule`` and ``tasks`` ranks, randomly packed (seed 1), written as a DPMFoam template
-    in ``directory``: (config, case, plan, template directory)."""
-    from coarsedrag import config, packing
-    from coarsedrag.cases import dpmfoam, plan
+def smoke_template(directory, **kwargs):
+    """The smoke case written as a DPMFoam template in ``directory`` (randomly packed, seed 1):
+    (config, case, plan, template directory); ``coarsedrag.validation.smoke_case``."""
+    from coarsedrag import validation
 
-    cfg = config.load("smoke")
-    cfg["solver"] = {**cfg.get("solver", {}), **(solver or {}), "tasks": tasks}
-    cfg["schedule"] = dict(schedule)
-    if domain is not None:
-        cfg["domain"] = dict(domain)
-    cfg = config.validate(cfg)
-    case = config.cases(cfg)[0]
-    p = plan.plan_case(case, cfg)
-    x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=1)
-    return cfg, case, p, dpmfoam.write_case(case, cfg, p, directory, x)
+    return validation.smoke_case(directory, **kwargs)
 
 
 def random_snapshot(

@@ -78,3 +78,47 @@ def test_every_readme_command_runs_as_printed(command, workdir, tmp_path):
             runner.run_case(tmpl, workdir / args[-1], tmp_path / "log.txt")
         r = subprocess.run(args, cwd=workdir, capture_output=True, text=True, env=env, timeout=600)
     assert r.returncode == 0, (command, r.stdout[-1500:], r.stderr[-1500:])
+
+
+def _readme_text() -> str:
+    return re.sub(r"\s+", " ", (ROOT / "README.md").read_text())
+
+
+def test_the_readme_paper_cost_table_is_what_the_cost_model_prints():
+    from coarsedrag import config, cost
+
+    cfg = config.validate(config.load("paper"))
+    table = cost.format_markdown(cost.table(cfg), cfg["cost"]["max_runtime_h"])
+    assert table in (ROOT / "README.md").read_text()
+
+
+COST_CLAIM = re.compile(
+    r"`coarsedrag cost ([\w-]+)`[^`0-9]{0,20}([\d.]+) (h|s) without its (?:1\.5 )?safety "
+    r"factor.{0,100}?([\d.]+) (h|s)(?: and \d+ chunks)? with it"
+)
+
+
+def test_the_readme_cost_figures_are_what_the_cost_model_gives():
+    """Every "`coarsedrag cost SCENE` gives A without its safety factor ... B with it" in the
+    README is the model's figure (to the digits shown), so a changed default cannot leave
+    a stale number behind."""
+    from coarsedrag import config, cost
+
+    claims = COST_CLAIM.findall(_readme_text())
+    assert len(claims) >= 5, claims
+    for scene, a, a_unit, b, b_unit in claims:
+        cfg = config.validate(config.load(scene))
+        with_safety = sum(r["wall_hours"] for r in cost.table(cfg)) * 3600.0
+        safety = cfg["cost"]["safety"]
+        for shown, unit, seconds in (
+            (a, a_unit, with_safety / safety),
+            (b, b_unit, with_safety),
+        ):
+            value = seconds / 3600.0 if unit == "h" else seconds
+            digits = len(shown.split(".")[1]) if "." in shown else 0
+            assert float(shown) == pytest.approx(value, abs=0.5 * 10**-digits + 1e-12), (
+                scene,
+                shown,
+                unit,
+                value,
+            )

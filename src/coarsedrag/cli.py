@@ -121,7 +121,12 @@ def _cost(args: argparse.Namespace) -> int:
     if args.tasks is not None:
         cfg["solver"]["tasks"] = args.tasks
     cfg = config.validate(cfg, source=f"scene {args.scene}")
-    sys.stdout.write(cost.format_table(cost.table(cfg)))
+    rows = cost.table(cfg)
+    sys.stdout.write(
+        cost.format_markdown(rows, cfg["cost"]["max_runtime_h"])
+        if args.markdown
+        else cost.format_table(rows)
+    )
     return 0
 
 
@@ -202,6 +207,9 @@ def main(argv: list[str] | None = None) -> int:
     c = sub.add_parser("cost", help="the cost model's core-hours, memory and chunks per case")
     c.add_argument("scene", help="scene name (config/scenes/<name>.yaml) or a config file")
     c.add_argument("--tasks", type=int, default=None, help="MPI ranks per case (override)")
+    c.add_argument(
+        "--markdown", action="store_true", help="the table as README.md shows it (Markdown)"
+    )
     c.set_defaults(func=_cost)
     b = sub.add_parser(
         "balance",

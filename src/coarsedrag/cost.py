@@ -134,6 +134,32 @@ def format_table(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _sig3(v: float) -> str:
+    """Three significant figures with thousands separators: 25.7, 128, 1,540."""
+    if v == 0 or not math.isfinite(v):
+        return f"{v:g}"
+    r = float(f"{v:.3g}")
+    decimals = max(0, 2 - math.floor(math.log10(abs(r))))
+    return f"{r:,.{decimals}f}"
+
+
+def format_markdown(rows: list[dict[str, Any]], max_runtime_h: float) -> str:
+    """The table as the README shows it (``coarsedrag cost SCENE --markdown``): particles in
+    millions, core-hours without the safety factor, wall hours per case with it."""
+    lines = [
+        "| case | particles | fluid steps | DEM steps | core-hours | wall h (×1.5) "
+        f"| chunks of ≤ {max_runtime_h:g} h |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['case']} | {r['n_particles'] / 1e6:.1f} M | {r['cfd_steps']:,} "
+            f"| {r['dem_steps']:,} | {round(r['core_hours']):,} | {_sig3(r['wall_hours'])} "
+            f"| {r['chunks']} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
 def write_table(cfg: Mapping[str, Any], out: Path) -> Path:
     from .atomic import output
 
