@@ -120,6 +120,7 @@ def compare(figures: Path, scenes: list[str] | None = None) -> list[dict]:
                     "ratio": wall / model_s,
                     "figure_model": cost.particle_step_s(par, backend),
                     "figure_measured": implied,
+                    "cpu_per_step_rank": cpu / (tasks * est.cfd_steps),
                 }
             )
     return rows
@@ -143,7 +144,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     print(
         "scene\tcase\tbackend\tchunks\twall_s\tcpu_s\tmodel_s\tmodel_safety_s\t"
-        "measured/model\tfigure_model\tfigure_measured"
+        "measured/model\tfigure_model\tfigure_measured\tcpu_s_per_fluid_step_per_rank"
     )
     worst = 0.0
     rows = compare(args.figures, args.scenes)
@@ -156,7 +157,7 @@ def main(argv: list[str] | None = None) -> int:
         worst = max(worst, abs(r["ratio"] - 1.0))
         print(
             f"{head}\t{r['model_s']:.0f}\t{r['model_safety_s']:.0f}\t{r['ratio']:.2f}\t"
-            f"{r['figure_model']:.2e}\t{r['figure_measured']:.2e}"
+            f"{r['figure_model']:.2e}\t{r['figure_measured']:.2e}\t{r['cpu_per_step_rank']:.3g}"
         )
     print(f"largest |measured/model - 1| (model without its safety factor): {worst:.0%}")
     for backend, figs in sorted(suggested(rows).items()):

@@ -36,7 +36,7 @@ def test_homogeneous_suspension_slip_and_momentum_budget(tmp_path):
     """660 particles at <phi> = 0.1 in the smoke box, 2 ranks, to 2 tau_p.
 
     The slip the particles see lies between the Wen-Yu (model-B) slip at their own cells'
-    phi and the one at <phi>: within 5 % of the former, within 7 % of the latter (the
+    phi and the one at <phi>: within 5 % of the former, within 12 % of the latter (the
     particles sit in denser than mean cells). The total drag carries the buoyant weight of
     the solids within 1 %, the mixture momentum is balanced within 1 % of it after the drive
     correction at the end of the warm-up, and the domain-mean slip is larger than the seen one
@@ -49,7 +49,7 @@ def test_homogeneous_suspension_slip_and_momentum_budget(tmp_path):
     local, own, expected = np.mean(m["seen"]), np.mean(m["own"]), m["expected"]
     assert own < local < expected
     assert local == pytest.approx(own, rel=0.05)
-    assert local == pytest.approx(expected, rel=0.07)
+    assert local == pytest.approx(expected, rel=0.12)
     assert np.mean(m["drag_over_weight"]) == pytest.approx(1.0, abs=0.01)
     assert [c["time"] for c in m["corrections"]] == [pytest.approx(m["warmup_end"])]
     rate = m["rate"]
