@@ -87,9 +87,10 @@ PY
   if [ -n "$keep" ]; then
     rm -rf "${keep:?}/$scene" && cp -a "results/$scene" "$keep/$scene" && echo "results kept in $keep/$scene"
   fi
-  .venv/bin/coarsedrag cost "$scene" | awk -F'\t' -v scene="$scene" 'NR > 1 {
-    printf "coarsedrag cost %s, %s: %.0f s wall with its 1.5 safety factor, %.0f s without\n",
-      scene, $1, $9 * 3600, $9 * 3600 / 1.5 }'
+  safety=$(.venv/bin/python -c "from coarsedrag import config; print(config.validate(config.load('$scene'))['cost']['safety'])")
+  .venv/bin/coarsedrag cost "$scene" | awk -F'\t' -v scene="$scene" -v safety="$safety" 'NR > 1 {
+    printf "coarsedrag cost %s, %s: %.0f s wall with its %g safety factor, %.0f s without\n",
+      scene, $1, $9 * 3600, safety, $9 * 3600 / safety }'
 fi
 if [ "$do_test" = 1 ]; then
   t2=$(date +%s)

@@ -43,14 +43,19 @@ def scene_config(prefix: str) -> dict:
     return config.validate(cfg)
 
 
-def wallis_line(mp: dict) -> str:
-    """pSolid and Wallis' c_d / c_k at <phi> = 0.1, 50 um."""
-    mat = physics.Material()
-    phi, d_p = 0.1, 50e-6
-    slope = physics.harris_crighton_slope(
-        phi, mp["p_solid"], mp["beta"], mp["alpha_packed"], mp["eps"]
+def wallis_line(cfg: dict) -> str:
+    """pSolid and Wallis' c_d / c_k at the scene's case (its d_p, <phi> and material)."""
+    case = config.cases(cfg)[0]
+    mp = cfg["solver"]["mppic"]
+    ratio = physics.wallis_ratio(
+        case.phi,
+        case.d_p,
+        case.material,
+        p_solid=mp["p_solid"],
+        beta=mp["beta"],
+        alpha_packed=mp["alpha_packed"],
+        eps=mp["eps"],
     )
-    ratio = physics.dynamic_wave_speed(mat, slope) / physics.kinematic_wave_speed(phi, d_p, mat)
     return f"MPPICFoam, pSolid {mp['p_solid']:g} Pa, Wallis c_d/c_k {ratio:.2f}"
 
 
@@ -58,11 +63,12 @@ def describe(figures: Path, prefix: str) -> None:
     check = json.loads((figures / f"{prefix}_{CASE}.json").read_text())
     het = check["heterogeneity"]
     if prefix == "clusters-dem":
+        cfg = config.validate(config.load("clusters-dem"))
         model = "DPMFoam, Hertz contacts (the DEM judge in the same box)"
     else:
-        model = wallis_line(scene_config(prefix)["solver"]["mppic"])
-    mat = physics.Material()
-    tau = physics.stokes_relaxation_time(50e-6, mat.rho_p, mat.mu_g)  # the 50 um case
+        cfg = scene_config(prefix)
+        model = wallis_line(cfg)
+    tau = config.cases(cfg)[0].tau_p
     print(
         f"== {prefix}: {model}; {len(het)} snapshots at "
         f"{het[0]['time'] / tau:.0f}-{het[-1]['time'] / tau:.0f} tau_p"

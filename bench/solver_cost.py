@@ -29,6 +29,12 @@ from coarsedrag.cases import dpmfoam, plan
 STEP = re.compile(r"^ExecutionTime = ([0-9.eE+-]+) s\s+ClockTime = ([0-9.eE+-]+) s", re.M)
 
 
+def startup(seconds: float) -> str:
+    """The set-up + start-up wall time; ClockTime has a resolution of 1 s, so a figure
+    below 1 s (negative included) says only that."""
+    return f"{seconds:.1f} s" if seconds >= 1.0 else "< 1 s (ClockTime resolution)"
+
+
 def step_times(log: Path) -> list[tuple[float, float]]:
     """(CPU-s, wall-s) after each fluid step, as the solver printed them."""
     return [(float(a), float(b)) for a, b in STEP.findall(log.read_text())]
@@ -118,7 +124,7 @@ def main() -> None:
         print(
             f"| {r['solver']} | {r['steps']} ({r['substeps']:.4g}; plan "
             f"{r['planned_substeps']}) | {r['total_wall']:.1f} s | "
-            f"{r['startup_wall']:.1f} s | {r['step_cpu']:.4g} | {r['step_wall']:.4g} | "
+            f"{startup(r['startup_wall'])} | {r['step_cpu']:.4g} | {r['step_wall']:.4g} | "
             f"{r['per_particle_step']:.3g} | {r['per_particle_sim_s']:.3g} | "
             f"{r['predicted_step']:.4g} (measured / model {ratio:.2f}) |"
         )

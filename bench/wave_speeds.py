@@ -53,10 +53,11 @@ def main(argv: list[str] | None = None) -> int:
                     phi, p_solid, mp["beta"], mp["alpha_packed"], mp["eps"]
                 )
                 c_d = physics.dynamic_wave_speed(mat, slope)
-                verdict = "stable" if c_d > c_k else "unstable"
+                ratio = physics.wallis_ratio(phi, d_p, mat, p_solid=p_solid, **mp)
+                verdict = "stable" if ratio > 1.0 else "unstable"
                 print(
                     f"{d_p * 1e6:g}\t{phi:g}\t{w:.4f}\t{c_k:.4f}\t{p_solid:g}\t{slope:.3g}\t"
-                    f"{c_d:.4f}\t{c_d / c_k:.2f}\t{verdict}"
+                    f"{c_d:.4f}\t{ratio:.2f}\t{verdict}"
                 )
     return 0
 

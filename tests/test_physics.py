@@ -178,3 +178,17 @@ def test_harris_crighton_slope_is_the_stress_derivative():
     assert physics.dynamic_wave_speed(MAT, slope) == pytest.approx(0.0542, abs=1e-4)
     with pytest.raises(ValueError, match="packed"):
         physics.harris_crighton_slope(0.6, *args)
+
+
+def test_wallis_ratio_is_dynamic_over_kinematic_and_scales_with_the_root_of_p_solid():
+    kw = {"beta": 2.0, "alpha_packed": 0.6, "eps": 1e-2}
+    d_p, phi = 50e-6, 0.1
+    slope = physics.harris_crighton_slope(phi, 10.0, *kw.values())
+    expected = physics.dynamic_wave_speed(MAT, slope) / physics.kinematic_wave_speed(phi, d_p, MAT)
+    ratio = physics.wallis_ratio(phi, d_p, MAT, p_solid=10.0, **kw)
+    assert ratio == pytest.approx(expected, rel=1e-12)
+    # the stress is linear in pSolid, so the dynamic speed goes as its square root: the
+    # issue's stable 10 Pa set-up (c_d 0.054 > c_k 0.033 m/s) and an unstable 0.1 Pa one
+    assert ratio > 1.0
+    low = physics.wallis_ratio(phi, d_p, MAT, p_solid=0.1, **kw)
+    assert low == pytest.approx(ratio / 10.0, rel=1e-12) and low < 1.0

@@ -229,6 +229,22 @@ def kinematic_wave_speed(phi: float, d_p: float, mat: Material, *, h: float = 1e
     return phi * abs(superficial(phi + h) - superficial(phi - h)) / (2.0 * h)
 
 
+def wallis_ratio(
+    phi: float,
+    d_p: float,
+    mat: Material,
+    *,
+    p_solid: float,
+    beta: float,
+    alpha_packed: float,
+    eps: float,
+) -> float:
+    """Wallis' criterion for MPPICFoam's HarrisCrighton stress: the dynamic over the kinematic
+    wave speed at ``phi``; above 1 the uniform suspension is stable, below 1 it is not."""
+    slope = harris_crighton_slope(phi, p_solid, beta, alpha_packed, eps)
+    return dynamic_wave_speed(mat, slope) / kinematic_wave_speed(phi, d_p, mat)
+
+
 # ------------------------------------------------------------------------ contacts
 
 
