@@ -192,3 +192,14 @@ def test_wallis_ratio_is_dynamic_over_kinematic_and_scales_with_the_root_of_p_so
     assert ratio > 1.0
     low = physics.wallis_ratio(phi, d_p, MAT, p_solid=0.1, **kw)
     assert low == pytest.approx(ratio / 10.0, rel=1e-12) and low < 1.0
+
+
+def test_stokes_terminal_velocity_overestimates_wen_yu_as_the_readme_says():
+    """README: the plan's Courant limit uses Wen & Yu's v_t; Stokes' is 2.7x too fast at
+    300 um (the paper scene's 300 um cases take 2.7x fewer fluid steps for it) and 4.4x at
+    500 um."""
+    for d_p, ratio in ((300e-6, 2.7), (500e-6, 4.4)):
+        st = physics.stokes_terminal_velocity(d_p, MAT.rho_p, MAT.rho_g, MAT.mu_g, MAT.gravity)
+        assert st / physics.wen_yu_terminal_velocity(d_p, 0.0, MAT) == pytest.approx(
+            ratio, abs=0.05
+        )
