@@ -5,6 +5,10 @@ n_p dependence, the Delta_f -> infinity values against the paper's 1 - 3.1 h(phi
 
     .venv/bin/python bench/clusters_summary.py [results/clusters] [--copy bench/figures]
                                                [--variants-only]
+    .venv/bin/python bench/clusters_summary.py clusters --from-copies bench/figures
+
+``--from-copies`` prints the same from the committed copies (the solver's logs and the
+snapshots are not among them, so the lines that need them are left out).
 
 ``--variants-only`` prints only the tradeoff's run variants (a DEM scene's MP-PIC twin:
 heterogeneity and Eulerian correction), which need not have the scene's own run beside them.
@@ -165,6 +169,9 @@ def drive_corrections(res: Path, case: str) -> None:
     not in the log (the chunk logs say so)."""
     from coarsedrag import drive
 
+    if not (res / "runs" / case).is_dir():
+        print("drive corrections: the run's drive log is not among the files read")
+        return
     log = drive.read_log(res / "runs" / case)
     if not log:
         print("drive corrections: none (every restart kept the drive)")
@@ -269,6 +276,34 @@ def variant_heterogeneity(res: Path, copy: Path | None = None) -> None:
             shutil.copy(table, copy / f"{res.name}_tradeoff_{variant.name}_corrections.csv")
 
 
+def results_from_copies(figures: Path, scene: str, root: Path) -> Path:
+    """A results-like directory ``root/<scene>`` built (as links) from the copies that
+    ``--copy`` committed under ``figures``: summary, case checks, analysis tables, the
+    solver's benchmark files, drive logs and per-step records. What was not copied (the
+    solver's logs, snapshots) is not there, and the lines that need it are not printed."""
+    res = root / scene
+    links: dict[Path, Path] = {res / "summary.json": figures / f"{scene}_summary.json"}
+    for name in ("corrections", "extrapolation", "kappa", "baseline"):
+        links[res / "analysis" / f"{name}.csv"] = figures / f"{scene}_{name}.csv"
+    for f in figures.glob(f"{scene}_d*_phi*.json"):
+        links[res / "checks" / f.name.removeprefix(f"{scene}_")] = f
+    for f in figures.glob(f"{scene}_benchmark_*.tsv"):
+        links[res / "benchmarks" / "simulate" / f.name.removeprefix(f"{scene}_benchmark_")] = f
+    for f in figures.glob(f"{scene}_drive_*.json"):
+        case = f.stem.removeprefix(f"{scene}_drive_")
+        links[res / "runs" / case / "coarsedrag.drive.json"] = f
+    for f in figures.glob(f"{scene}_steps_*.dat"):
+        case, start = f.stem.removeprefix(f"{scene}_steps_").rsplit("_", 1)
+        links[res / "runs" / case / "postProcessing" / runner.STEPS / start / "steps.dat"] = f
+    missing = [str(src) for src in links.values() if not src.is_file()]
+    if missing:
+        raise SystemExit(f"no committed copy of {scene}'s results: {', '.join(missing[:3])}")
+    for dst, src in links.items():
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        dst.symlink_to(src.resolve())
+    return res
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results", type=Path, nargs="?", default=Path("results/clusters"))
@@ -286,9 +321,24 @@ def main() -> int:
         action="store_true",
         help="only the tradeoff's run variants (the scene's own run need not be there)",
     )
+    ap.add_argument(
+        "--from-copies",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="read the copies committed in DIR (e.g. bench/figures) for the scene named by "
+        "the results argument's last part, instead of results/",
+    )
     args = ap.parse_args()
     res = args.results
     scene = res.name
+    if args.from_copies is not None:
+        if args.copy is not None:
+            raise SystemExit("--from-copies and --copy: the copies are already there")
+        import tempfile
+
+        tmp = tempfile.TemporaryDirectory()
+        res = results_from_copies(args.from_copies, scene, Path(tmp.name))
     if args.variants_only:
         variant_heterogeneity(res, args.copy)
         return 0
