@@ -23,6 +23,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import shutil
 import sys
 from pathlib import Path
@@ -169,7 +170,7 @@ def drive_corrections(res: Path, case: str) -> None:
     not in the log (the chunk logs say so)."""
     from coarsedrag import drive
 
-    if not (res / "runs" / case).is_dir():
+    if not (res / "runs" / case / drive.DRIVE_LOG).is_file() and not (res / "logs").is_dir():
         print("drive corrections: the run's drive log is not among the files read")
         return
     log = drive.read_log(res / "runs" / case)
@@ -285,8 +286,10 @@ def results_from_copies(figures: Path, scene: str, root: Path) -> Path:
     links: dict[Path, Path] = {res / "summary.json": figures / f"{scene}_summary.json"}
     for name in ("corrections", "extrapolation", "kappa", "baseline"):
         links[res / "analysis" / f"{name}.csv"] = figures / f"{scene}_{name}.csv"
+    check = re.compile(rf"{re.escape(scene)}_d\d+_phi[\d.]+\.json")  # not the drive logs
     for f in figures.glob(f"{scene}_d*_phi*.json"):
-        links[res / "checks" / f.name.removeprefix(f"{scene}_")] = f
+        if check.fullmatch(f.name):
+            links[res / "checks" / f.name.removeprefix(f"{scene}_")] = f
     for f in figures.glob(f"{scene}_benchmark_*.tsv"):
         links[res / "benchmarks" / "simulate" / f.name.removeprefix(f"{scene}_benchmark_")] = f
     for f in figures.glob(f"{scene}_drive_*.json"):
@@ -335,6 +338,10 @@ def main() -> int:
     if args.from_copies is not None:
         if args.copy is not None:
             raise SystemExit("--from-copies and --copy: the copies are already there")
+        if args.variants_only:
+            raise SystemExit(
+                "--from-copies --variants-only: the tradeoff's snapshots are not copied"
+            )
         import tempfile
 
         tmp = tempfile.TemporaryDirectory()

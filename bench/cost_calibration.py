@@ -120,6 +120,8 @@ def compare(figures: Path, scenes: list[str] | None = None) -> list[dict]:
                     "ratio": wall / model_s,
                     "figure_model": cost.particle_step_s(par, backend),
                     "figure_measured": implied,
+                    # the plan's step count: right for a fixed step, a lower bound on the
+                    # steps (so an upper bound here) for an adjustable-step (max_courant) run
                     "cpu_per_step_rank": cpu / (tasks * est.cfd_steps),
                 }
             )

@@ -180,7 +180,7 @@ properties:
     properties:
       dem_particle_step_s: {type: number, exclusiveMinimum: 0, maximum: 1, default: 8.0e-6, description: "core-seconds per particle per DEM step of the coupled solver, backend cfdem (8e-6: the paper's >150 h on 256 cores for 31.7 M particles; LIGGGHTS alone: 6e-8, bench/cost_model.py)"}
       dpmfoam_particle_step_s: {type: number, exclusiveMinimum: 0, maximum: 1, default: 7.5e-6, description: "core-seconds per particle per collision sub-cycle DPMFoam takes (its own count, physics.openfoam_subcycles) on 2 ranks (7.5e-6: clusters-dem 10-17 tau_p, clustered; its whole run gives 7.96e-6, bench/cost_calibration.py; serial and homogeneous 4.9e-6, bench/solver_cost.py)"}
-      mppic_particle_step_s: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1.0e-5, description: "core-seconds per particle per fluid step of MPPICFoam on 2 ranks (1.0e-5: the geometric mean, 1.02e-5, of what the uncontended clusters-2l, clusters and clusters-fr88 runs give, bench/cost_calibration.py; serial and homogeneous 5.8e-6, bench/solver_cost.py)"}
+      mppic_particle_step_s: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1.0e-5, description: "core-seconds per particle per fluid step of MPPICFoam on 2 ranks (1.0e-5: the geometric mean, 1.03e-5, of what the uncontended clusters-2l, clusters and clusters-fr88 runs give, bench/cost_calibration.py; serial and homogeneous 5.8e-6, bench/solver_cost.py)"}
       cfd_cell_step_s: {type: number, exclusiveMinimum: 0, maximum: 1, default: 3.3e-6, description: "core-seconds per fluid cell per fluid step"}
       mem_particle_bytes: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, default: 2000}
       mem_cell_bytes: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, default: 5000}

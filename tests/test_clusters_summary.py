@@ -41,10 +41,25 @@ def test_a_scene_without_copies_is_refused(tmp_path):
         mod.results_from_copies(ROOT / "bench" / "figures", "nosuchscene", tmp_path)
 
 
-def test_the_committed_printout_is_what_the_script_prints_from_the_copies():
+def test_a_drive_log_copy_is_not_taken_for_a_case_check(tmp_path):
+    """--copy writes <scene>_drive_<case>.json beside <scene>_<case>.json: only the latter is a
+    case check, the former goes to the run directory."""
+    import shutil
+
+    mod = _module()
+    figures = tmp_path / "figures"
+    shutil.copytree(ROOT / "bench" / "figures", figures)
+    (figures / "clusters-2l_drive_d50_phi0.100.json").write_text('{"corrections": []}')
+    res = mod.results_from_copies(figures, "clusters-2l", tmp_path / "r")
+    assert [p.name for p in (res / "checks").iterdir()] == ["d50_phi0.100.json"]
+    assert (res / "runs" / "d50_phi0.100" / "coarsedrag.drive.json").is_file()
+
+
+@pytest.mark.parametrize("scene", ["clusters-small", "clusters-2l", "clusters", "clusters-fr88"])
+def test_the_committed_printout_is_what_the_script_prints_from_the_copies(scene):
     out = subprocess.run(
-        [sys.executable, str(ROOT / "bench/clusters_summary.py"), "clusters-2l",
+        [sys.executable, str(ROOT / "bench/clusters_summary.py"), scene,
          "--from-copies", str(ROOT / "bench/figures")],
         capture_output=True, text=True, check=True, cwd=ROOT,
     ).stdout  # fmt: skip
-    assert out == (ROOT / "bench/figures/clusters-2l_summary.txt").read_text()
+    assert out == (ROOT / "bench/figures" / f"{scene}_summary.txt").read_text()
