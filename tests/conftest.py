@@ -20,6 +20,18 @@ def have_openfoam() -> bool:
 needs_openfoam = pytest.mark.skipif(not have_openfoam(), reason="OpenFOAM (DPMFoam) not installed")
 
 
+def bench_script(name: str):
+    """``bench/<name>.py`` imported as a module (the bench scripts are not a package)."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "bench" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(name, path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
 def smoke_template(directory, **kwargs):
     """The smoke case written as a DPMFoam template in ``directory`` (randomly packed, seed 1):
     (config, case, plan, template directory); ``coarsedrag.validation.smoke_case``."""

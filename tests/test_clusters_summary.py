@@ -3,23 +3,19 @@ from the copies committed under bench/figures/ as from the results directory the
 
 from __future__ import annotations
 
-import importlib.util
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
+from .conftest import bench_script
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def _module():
-    spec = importlib.util.spec_from_file_location(
-        "clusters_summary", ROOT / "bench/clusters_summary.py"
-    )
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return bench_script("clusters_summary")
 
 
 def test_a_results_tree_is_built_from_the_committed_copies(tmp_path):

@@ -6,7 +6,6 @@ that makes the model exact."""
 
 from __future__ import annotations
 
-import importlib.util
 import shutil
 from pathlib import Path
 
@@ -15,17 +14,14 @@ import pytest
 
 from coarsedrag import config, cost
 
+from .conftest import bench_script
+
 ROOT = Path(__file__).resolve().parents[1]
 FIGURES = ROOT / "bench" / "figures"
 
 
 def load_script():
-    spec = importlib.util.spec_from_file_location(
-        "cost_calibration", ROOT / "bench/cost_calibration.py"
-    )
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return bench_script("cost_calibration")
 
 
 def predicted_wall_s(scene: str, backend: str, figure: float) -> float:
