@@ -88,7 +88,9 @@ def test_the_readme_paper_cost_table_is_what_the_cost_model_prints():
     from coarsedrag import config, cost
 
     cfg = config.validate(config.load("paper"))
-    table = cost.format_markdown(cost.table(cfg), cfg["cost"]["max_runtime_h"])
+    table = cost.format_markdown(
+        cost.table(cfg), cfg["cost"]["max_runtime_h"], cfg["cost"]["safety"]
+    )
     assert table in (ROOT / "README.md").read_text()
 
 

@@ -123,7 +123,7 @@ def _cost(args: argparse.Namespace) -> int:
     cfg = config.validate(cfg, source=f"scene {args.scene}")
     rows = cost.table(cfg)
     sys.stdout.write(
-        cost.format_markdown(rows, cfg["cost"]["max_runtime_h"])
+        cost.format_markdown(rows, cfg["cost"]["max_runtime_h"], cfg["cost"]["safety"])
         if args.markdown
         else cost.format_table(rows)
     )

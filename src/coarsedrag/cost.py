@@ -143,11 +143,11 @@ def _sig3(v: float) -> str:
     return f"{r:,.{decimals}f}"
 
 
-def format_markdown(rows: list[dict[str, Any]], max_runtime_h: float) -> str:
+def format_markdown(rows: list[dict[str, Any]], max_runtime_h: float, safety: float) -> str:
     """The table as the README shows it (``coarsedrag cost SCENE --markdown``): particles in
     millions, core-hours without the safety factor, wall hours per case with it."""
     lines = [
-        "| case | particles | fluid steps | DEM steps | core-hours | wall h (×1.5) "
+        f"| case | particles | fluid steps | DEM steps | core-hours | wall h (×{safety:g}) "
         f"| chunks of ≤ {max_runtime_h:g} h |",
         "|---|---|---|---|---|---|---|",
     ]
