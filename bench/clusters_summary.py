@@ -96,12 +96,13 @@ def step_cost(res: Path, case: str, window: float = 5.0) -> None:
         print_windows(log.name, t, e, sub, rms)
     # the runner's per-step record in the run directory (kept when a rerun replaces the logs)
     steps = sorted((res / "runs" / case / "postProcessing" / runner.STEPS).glob("*/steps.dat"))
-    for f in steps:
-        rec = np.loadtxt(f, ndmin=2)
-        if len(rec) < 3:
-            continue
-        sub = np.where(rec[:, 3] > 1, rec[:, 3], np.nan)  # the log prints no line for 1
-        print_windows(f"record from t = {f.parent.name} s", rec[:, 0], rec[:, 1], sub)
+    if steps:  # every leg joined, each cut at the next one's start
+        from coarsedrag import cost
+
+        rec = cost.read_steps(steps)
+        if rec.t.size >= 3:
+            sub = np.where(rec.subcycles > 1, rec.subcycles, np.nan)  # no log line for 1
+            print_windows(f"the record's {rec.legs} legs", rec.t, np.cumsum(rec.cpu), sub)
     record_rates(steps, c, cfg, window)
 
 
@@ -112,24 +113,16 @@ def record_rates(steps: list[Path], c, cfg, window: float) -> None:
     cfd_cell_step_s is taken out, beside the model's figure; and the whole record's."""
     import numpy as np
 
-    from coarsedrag import cost
+    from coarsedrag import cost, physics
+    from coarsedrag.cases.plan import plan_case
 
     if not steps:
         return
-    # each leg's clock starts at its own start: per-step increments within a leg only
-    t, dt, dwall, nsub = [], [], [], []
-    for f in steps:
-        rec = np.loadtxt(f, ndmin=2)
-        if len(rec) < 2:
-            continue
-        t.append(rec[1:, 0])
-        dt.append(np.diff(rec[:, 0]))
-        dwall.append(np.diff(rec[:, 2]))
-        nsub.append(np.maximum(rec[1:, 3], 1.0))
-    if not t:
+    # legs joined, each cut at the next one's start (cost.read_steps)
+    rec = cost.read_steps(steps)
+    if rec.t.size < 2:
         return
-    t, dt = np.concatenate(t), np.concatenate(dt)
-    dwall, nsub = np.concatenate(dwall), np.concatenate(nsub)
+    t, dt, dwall, nsub = rec.t, rec.dt, rec.wall, rec.subcycles
     tau = c.tau_p
     tasks = int(cfg["solver"]["tasks"])
     backend = str(cfg["backend"])
@@ -144,14 +137,19 @@ def record_rates(steps: list[Path], c, cfg, window: float) -> None:
         work = c.n_particles * (float(nsub[idx].sum()) if per_sub else idx.size)
         return float(dwall[idx].sum()), core / work
 
+    max_co = cfg["solver"].get("max_courant")
+    v_t = physics.wen_yu_terminal_velocity(c.d_p, 0.0, c.material)
     edges = np.arange(math.floor(t.min() / tau), t.max() / tau + window, window)
-    parts = []
+    parts, speeds = [], []
     for a, b in zip(edges[:-1], edges[1:], strict=False):
         idx = np.flatnonzero((t >= a * tau) & (t < b * tau))
         if idx.size > 2:
             wall, r = rate(idx)
             span = float(dt[idx].sum()) / tau
             parts.append(f"{a:g}-{b:g} tau_p: {wall / span / 60:.1f} min/tau_p, {r:.2e}")
+            if max_co is not None:  # the gas speed the adjustable step was set by
+                speed = float(max_co) * c.cell_size / float(np.median(dt[idx])) / v_t
+                speeds.append(f"{a:g}-{b:g}: {idx.size / span:.0f} steps/tau_p, {speed:.1f}")
     wall, r = rate(np.arange(t.size))
     print(
         f"core-s per {unit} from the record (wall x {tasks} tasks, cell part at "
@@ -161,6 +159,20 @@ def record_rates(steps: list[Path], c, cfg, window: float) -> None:
         f"record in all: {t.size} fluid steps, {wall:.0f} s wall, {r:.2e} core-s per {unit} "
         f"({r / model:.2f}x the model's)"
     )
+    if speeds:
+        plan = plan_case(c, cfg)
+        span = float(dt.sum()) / tau
+        print(
+            f"adjustable step (maxCo {max_co:g}): per {window:g} tau_p the steps per tau_p and "
+            f"the gas speed that sets the step, maxCo dx / dt, in Wen & Yu v_t (the plan's "
+            f"step caps it at {tau / plan.dt:.0f} steps/tau_p; the cost model's clustered "
+            f"speed: {float(cfg['cost']['clustered_gas_speed_vt']):g}): " + "; ".join(speeds)
+        )
+        print(
+            f"fluid steps: the record's {t.size} over {span:.3g} tau_p; the cost model's "
+            f"{cost.fluid_steps(c, cfg, plan)} for the run's {plan.end_time / tau:.3g} tau_p "
+            f"(the plan's fixed step: {plan.total_steps})"
+        )
 
 
 def drive_corrections(res: Path, case: str) -> None:

@@ -5,17 +5,19 @@ copied there by ``bench/clusters_summary.py --copy``).
     .venv/bin/python bench/cost_calibration.py [--figures bench/figures] [SCENE ...]
 
 Per scene and case: the measured wall and CPU seconds of the solver (all chunks, the first
-run's kept copies ``<scene>_first-run_benchmark_*`` included), ``coarsedrag cost``'s wall time
-without and with its safety factor, measured over model (without the factor: the convention
-in which "within 30 %" is judged; the factor is a margin for a queue's wall limit, not part of
-the estimate), and the per-particle-step figure that would have made the model exact (wall x
-tasks, the cell part at the model's cfd_cell_step_s taken out; per DPMFoam collision
-sub-cycle at the plan's count). A run whose CPU seconds are well below wall x tasks shared the
-machine with other work and is reported, not compared. The scene's configuration must still
-be the one the run was made with: a scene whose schedule changed after its committed run is
-reported as such (its case check's last snapshot, ``<scene>_<case>.json``, against the plan's).
-Per backend it prints the geometric mean of the measured figures, the value the model's
-figure is set from (``cost.*_particle_step_s`` in config/schema.yaml).
+run's kept copies ``<scene>_first-run_benchmark_*`` included; where the run's per-step record
+is committed, ``<scene>_steps_<case>_<start>.dat``, the record's: every leg, killed ones too),
+``coarsedrag cost``'s wall time without and with its safety factor, measured over model
+(without the factor: the convention in which "within 30 %" is judged; the factor is a margin
+for a queue's wall limit, not part of the estimate), and the per-particle-step figure that
+would have made the model exact (wall x tasks, the cell part at the model's cfd_cell_step_s
+taken out; per DPMFoam collision sub-cycle at the plan's count). A run whose CPU seconds are
+well below wall x tasks shared the machine with other work and is reported, not compared. The
+scene's configuration must still be the one the run was made with: a scene whose schedule
+changed after its committed run is reported as such (its case check's last snapshot,
+``<scene>_<case>.json``, against the plan's). Per backend it prints the geometric mean of the
+measured figures, the value the model's figure is set from (``cost.*_particle_step_s`` in
+config/schema.yaml).
 No solver runs.
 """
 
@@ -38,9 +40,20 @@ ROOT = Path(__file__).resolve().parents[1]
 MIN_CPU_SHARE = 0.85
 
 
-def measured(figures: Path, scene: str, case: str) -> tuple[float, float, int]:
+def measured(
+    figures: Path, scene: str, case: str, tasks: int
+) -> tuple[float, float, int, int | None]:
     """Wall and CPU seconds of every chunk of ``case`` (no-op reruns, under 60 s, left out
-    where a first run's copies exist) and the number of chunk files read."""
+    where a first run's copies exist) and the number of chunk files read; where the run's
+    per-step record is committed (``<scene>_steps_<case>_<start>.dat``), the record's instead
+    (the solver's own clocks, every leg, a killed leg's steps after its last write not
+    counted: a killed job leaves no benchmark; CPU: the master rank's x ``tasks``) and minus
+    the number of its legs, and its fluid steps (None from the benchmarks)."""
+    record = sorted(figures.glob(f"{scene}_steps_{case}_*.dat"))
+    if record:
+        # the record's files named as the runner names them, <start>/steps.dat
+        rec = cost.read_steps(record, starts=[float(f.stem.rsplit("_", 1)[1]) for f in record])
+        return rec.wall_s, rec.cpu_s * tasks, -rec.legs, int(rec.t.size)
     files = sorted(figures.glob(f"{scene}_benchmark_{case}.chunk*.tsv"))
     first = sorted(figures.glob(f"{scene}_first-run_benchmark_{case}.chunk*.tsv"))
     tables = [pd.read_csv(f, sep="\t") for f in files]
@@ -48,9 +61,9 @@ def measured(figures: Path, scene: str, case: str) -> tuple[float, float, int]:
         tables = [t for t in tables if float(t["s"].sum()) >= 60.0]
         tables += [pd.read_csv(f, sep="\t") for f in first]
     if not tables:
-        return math.nan, math.nan, 0
+        return math.nan, math.nan, 0, None
     rows = pd.concat(tables, ignore_index=True)
-    return float(rows["s"].sum()), float(rows["cpu_time"].sum()), len(tables)
+    return float(rows["s"].sum()), float(rows["cpu_time"].sum()), len(tables), None
 
 
 def schedule_changed(figures: Path, scene: str, case: str, p) -> str:
@@ -88,7 +101,7 @@ def compare(figures: Path, scenes: list[str] | None = None) -> list[dict]:
         backend = str(cfg["backend"])
         tasks = int(cfg["solver"]["tasks"])
         for case in config.cases(cfg):
-            wall, cpu, n = measured(figures, scene, case.name)
+            wall, cpu, n, steps = measured(figures, scene, case.name, tasks)
             if n == 0:
                 continue
             row = {"scene": scene, "case": case.name, "backend": backend, "chunks": n,
@@ -120,9 +133,11 @@ def compare(figures: Path, scenes: list[str] | None = None) -> list[dict]:
                     "ratio": wall / model_s,
                     "figure_model": cost.particle_step_s(par, backend),
                     "figure_measured": implied,
-                    # the plan's step count: right for a fixed step, a lower bound on the
-                    # steps (so an upper bound here) for an adjustable-step (max_courant) run
-                    "cpu_per_step_rank": cpu / (tasks * est.cfd_steps),
+                    # per step the record counted, else the model's count (the plan's for a
+                    # fixed step, cost.fluid_steps' estimate for an adjustable one)
+                    "cpu_per_step_rank": cpu / (tasks * (steps or est.cfd_steps)),
+                    "steps": steps,
+                    "model_steps": est.cfd_steps,
                 }
             )
     return rows
@@ -151,7 +166,8 @@ def main(argv: list[str] | None = None) -> int:
     worst = 0.0
     rows = compare(args.figures, args.scenes)
     for r in rows:
-        head = f"{r['scene']}\t{r['case']}\t{r['backend']}\t{r['chunks']}\t{r['wall_s']:.0f}\t"
+        legs = f"{-r['chunks']} legs (step record)" if r["chunks"] < 0 else r["chunks"]
+        head = f"{r['scene']}\t{r['case']}\t{r['backend']}\t{legs}\t{r['wall_s']:.0f}\t"
         head += f"{r['cpu_s']:.0f}"
         if "stale" in r:
             print(f"{head}\t{r['stale']}")
@@ -161,6 +177,13 @@ def main(argv: list[str] | None = None) -> int:
             f"{head}\t{r['model_s']:.0f}\t{r['model_safety_s']:.0f}\t{r['ratio']:.2f}\t"
             f"{r['figure_model']:.2e}\t{r['figure_measured']:.2e}\t{r['cpu_per_step_rank']:.3g}"
         )
+    for r in rows:
+        if r.get("steps"):
+            print(
+                f"{r['scene']} {r['case']}: the step record counts {r['steps']} fluid steps, "
+                f"the cost model {r['model_steps']} ({r['steps'] / r['model_steps']:.2f}x); "
+                f"CPU-s per recorded step and rank {r['cpu_per_step_rank']:.3g}"
+            )
     print(f"largest |measured/model - 1| (model without its safety factor): {worst:.0%}")
     for backend, figs in sorted(suggested(rows).items()):
         print(

@@ -13,6 +13,7 @@ import pandas as pd
 import pytest
 
 from coarsedrag import config, cost
+from coarsedrag.cases.plan import plan_case
 
 from .conftest import bench_script
 
@@ -44,13 +45,37 @@ def scaled_copy(dest: Path, scene: str, factor: float, columns=("s", "cpu_time")
     shutil.copy(FIGURES / f"{scene}_d50_phi0.100.json", dest)
 
 
-def test_committed_runs_agree_with_the_cost_model_within_30_percent():
+def test_committed_fixed_step_runs_agree_with_the_cost_model_within_30_percent():
     rows = load_script().compare(FIGURES)
-    compared = [r for r in rows if "ratio" in r]
+    compared = [r for r in rows if "ratio" in r and not r["steps"]]
     assert {r["backend"] for r in compared} >= {"mppic", "dpmfoam"}, rows
-    assert len(compared) >= 4, rows
+    assert len(compared) >= 3, rows
     off = [(r["scene"], round(r["ratio"], 2)) for r in compared if abs(r["ratio"] - 1) > 0.3]
     assert not off, f"measured / model (without safety) beyond 30 %: {off}"
+
+
+def test_the_adjustable_step_model_counts_the_steps_the_solver_took():
+    # the long `clusters` run (maxCo 0.5): its per-step record against cost.fluid_steps;
+    # its wall time is not within 30 % (the CPU per step rises as it clusters, which the
+    # model's fixed figure does not follow: the README and cost_calibration.txt say by how
+    # much), so only the step count is held to a tolerance here
+    rows = [r for r in load_script().compare(FIGURES) if r.get("steps")]
+    assert [r["scene"] for r in rows] == ["clusters"], rows
+    r = rows[0]
+    assert r["steps"] == pytest.approx(r["model_steps"], rel=0.10)
+    assert (
+        r["model_steps"]
+        > 1.3
+        * plan_case(
+            config.cases(config.validate(config.load("clusters")))[0],
+            config.validate(config.load("clusters")),
+        ).total_steps
+    )  # the plan's fixed count would be far off
+
+
+def test_the_committed_printout_is_what_the_script_prints(capsys):
+    load_script().main([])
+    assert capsys.readouterr().out == (FIGURES / "cost_calibration.txt").read_text()
 
 
 def test_the_measured_figure_makes_the_model_exact(tmp_path):

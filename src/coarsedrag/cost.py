@@ -14,6 +14,13 @@ itself once its fastest particle moves at the plan's impact speed (``Plan.foam_s
 ``physics.openfoam_subcycles``: what a clustered run reaches); MPPICFoam takes one
 particle step per fluid step.
 
+Fluid steps are the plan's for a fixed step. With OpenFOAM's adjustable step
+(``solver.max_courant``) the step shrinks as clusters raise the largest gas speed in the box:
+the model takes that speed to grow linearly over the warm-up from the plan's (its ``cfl`` at
+``impact_speed_vt`` v_t, the step's cap) to ``cost.clustered_gas_speed_vt`` v_t and to stay
+there through the snapshots (``fluid_steps``; the figure is measured from a clustering run's
+per-step record, ``read_steps``, by bench/cost_calibration.py).
+
 A run longer than the queue's wall limit (``cost.max_runtime_h``, with the ``safety``
 factor) is split into restart chunks that each end on a snapshot time; the workflow runs
 them as successive jobs (see ``chunk_end_times``).
@@ -27,6 +34,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from . import physics
 from .cases.plan import Plan
 from .config import Case
 
@@ -72,8 +80,10 @@ def estimate(case: Case, cfg: Mapping[str, Any], plan: Plan) -> Estimate:
     backend = str(cfg["backend"])
     tasks = int(cfg["solver"]["tasks"])
     per_step = {"mppic": 1, "dpmfoam": plan.foam_subcycles}.get(backend, plan.collision_substeps)
-    cfd_steps = plan.total_steps
-    dem_steps = cfd_steps * per_step
+    cfd_steps = fluid_steps(case, cfg, plan)
+    # DPMFoam's sub-cycles resolve the contacts in time, whatever the fluid step: their
+    # number over the run is the plan's, and at least one per fluid step
+    dem_steps = cfd_steps if backend == "mppic" else max(cfd_steps, plan.total_steps * per_step)
     cells = math.prod(case.shape)
     n = case.n_particles
     core_s = (
@@ -102,6 +112,99 @@ def estimate(case: Case, cfg: Mapping[str, Any], plan: Plan) -> Estimate:
         mem,
         chunks,
         tuple(chunk_end_times(plan, chunks)),
+    )
+
+
+def clustered_step(case: Case, cfg: Mapping[str, Any], plan: Plan) -> float | None:
+    """The adjustable step once clusters have formed: ``max_courant dx / (k v_t)`` with
+    ``k = cost.clustered_gas_speed_vt``, capped at the plan's step (OpenFOAM's maxDeltaT);
+    None for a fixed step (no ``solver.max_courant``, or the cfdem backend)."""
+    max_co = cfg["solver"].get("max_courant")
+    if max_co is None or cfg["backend"] == "cfdem":
+        return None
+    v_t = physics.wen_yu_terminal_velocity(case.d_p, 0.0, case.material)
+    speed = float(cfg["cost"]["clustered_gas_speed_vt"]) * v_t
+    return min(plan.dt, float(max_co) * case.cell_size / speed)
+
+
+def fluid_steps(case: Case, cfg: Mapping[str, Any], plan: Plan) -> int:
+    """The fluid steps of the run: the plan's for a fixed step; for the adjustable step the
+    warm-up at steps per second rising linearly from the plan's to the clustered step's
+    (``clustered_step``) and the snapshot intervals at the clustered step."""
+    dt_c = clustered_step(case, cfg, plan)
+    if dt_c is None:
+        return plan.total_steps
+    interval = plan.steps_per_snapshot * plan.dt
+    warm = plan.warmup_intervals * interval * 0.5 * (1.0 / plan.dt + 1.0 / dt_c)
+    snaps = plan.snapshots * interval / dt_c
+    return max(plan.total_steps, math.ceil(warm + snaps - 1e-9))
+
+
+@dataclass(frozen=True)
+class StepRecord:
+    """The runner's per-step record of one run, all legs joined: per fluid step its end time,
+    step, CPU and wall seconds (the master rank's ExecutionTime / ClockTime increments),
+    collision sub-cycles and printed Courant maximum."""
+
+    t: Any
+    dt: Any
+    cpu: Any
+    wall: Any
+    subcycles: Any
+    courant: Any
+    legs: int
+
+    @property
+    def wall_s(self) -> float:
+        return float(self.wall.sum())
+
+    @property
+    def cpu_s(self) -> float:
+        return float(self.cpu.sum())
+
+
+def read_steps(files: list[Path], starts: list[float] | None = None) -> StepRecord:
+    """Join the legs of a per-step record (``postProcessing/coarsedrag.steps/<start>/
+    steps.dat``: Time, ExecutionTime, ClockTime, sub-cycles, Courant max; each leg's clocks
+    count from its own start). A leg killed after its last write is rerun from that write,
+    so each leg is cut at the next leg's start: the steps redone are counted once, the work
+    lost is not counted (it is not what the model estimates). ``starts``: each file's leg
+    start where the files are not named ``<start>/steps.dat`` (committed copies)."""
+    import numpy as np
+
+    legs = []
+    for k, f in enumerate(files):
+        rec = np.loadtxt(f, ndmin=2)
+        if rec.size == 0:
+            continue
+        if rec.ndim != 2 or rec.shape[1] < 5:
+            raise ValueError(f"{f}: expected 5 columns per step (Time ExecutionTime ...)")
+        # a leg rerun from the same start appends to its file: its clock starts again
+        back = (np.diff(rec[:, 0]) <= 0) | (np.diff(rec[:, 2]) < 0)
+        cuts = [0, *(np.flatnonzero(back) + 1), len(rec)]
+        start = float(f.parent.name) if starts is None else float(starts[k])
+        legs += [(start, rec[a:b]) for a, b in zip(cuts[:-1], cuts[1:], strict=True)]
+    legs.sort(key=lambda leg: leg[0])  # stable: reruns of one start stay in order
+    parts = []
+    for k, (start, rec) in enumerate(legs):
+        nxt = legs[k + 1][0] if k + 1 < len(legs) else math.inf
+        # the first row's increments count from the leg's start (time and clocks at 0)
+        prev = np.vstack([[start, 0.0, 0.0, 1.0, 0.0], rec])
+        keep = rec[:, 0] <= nxt * (1.0 + 1e-12)
+        inc = np.diff(prev, axis=0)[keep]
+        parts.append((rec[keep], inc))
+    if not parts:
+        raise ValueError("no per-step record: " + ", ".join(str(f) for f in files[:3]))
+    rec = np.concatenate([p[0] for p in parts])
+    inc = np.concatenate([p[1] for p in parts])
+    return StepRecord(
+        rec[:, 0],
+        inc[:, 0],
+        inc[:, 1],
+        inc[:, 2],
+        np.maximum(rec[:, 3], 1.0),
+        rec[:, 4],
+        len(parts),
     )
 
 

@@ -1,0 +1,136 @@
+"""The cost model's step count for OpenFOAM's adjustable step (cost.fluid_steps) and the
+reader of the runner's per-step record (cost.read_steps)."""
+
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from coarsedrag import config, cost, physics
+from coarsedrag.cases.plan import plan_case
+
+
+def scene(max_courant=0.5, speed=11.6, backend="mppic"):
+    cfg = config.load("clusters")
+    cfg["solver"]["max_courant"] = max_courant
+    cfg["backend"] = backend
+    cfg.setdefault("cost", {})["clustered_gas_speed_vt"] = speed
+    cfg = config.validate(cfg)
+    case = config.cases(cfg)[0]
+    return cfg, case, plan_case(case, cfg)
+
+
+def test_a_fixed_step_counts_the_plans_steps():
+    cfg, case, plan = scene(max_courant=None)
+    assert cost.clustered_step(case, cfg, plan) is None
+    assert cost.fluid_steps(case, cfg, plan) == plan.total_steps
+    assert cost.estimate(case, cfg, plan).cfd_steps == plan.total_steps
+
+
+def test_the_clustered_step_is_set_by_max_courant_at_the_clustered_gas_speed():
+    cfg, case, plan = scene(max_courant=0.5, speed=11.6)
+    v_t = physics.wen_yu_terminal_velocity(case.d_p, 0.0, case.material)
+    dt_c = cost.clustered_step(case, cfg, plan)
+    # the Courant number of that step at the clustered speed is maxCo
+    assert dt_c * 11.6 * v_t / case.cell_size == pytest.approx(0.5)
+    assert dt_c < plan.dt
+    # a slower clustered gas than the plan's reference speed: the plan's step caps it
+    # (maxDeltaT), and the run takes the plan's steps
+    cfg, case, plan = scene(max_courant=0.5, speed=1.0)
+    assert cost.clustered_step(case, cfg, plan) == plan.dt
+    assert cost.fluid_steps(case, cfg, plan) == plan.total_steps
+
+
+def test_the_adjustable_step_count_lies_between_homogeneous_and_clustered_throughout():
+    cfg, case, plan = scene(max_courant=0.5, speed=11.6)
+    n = cost.fluid_steps(case, cfg, plan)
+    dt_c = cost.clustered_step(case, cfg, plan)
+    all_clustered = plan.end_time / dt_c
+    assert plan.total_steps < n < all_clustered
+    # the snapshot intervals are all clustered, the warm-up is the mean of the two rates
+    warm = plan.warmup_intervals * plan.steps_per_snapshot
+    snaps = plan.snapshots * plan.steps_per_snapshot
+    assert n == pytest.approx(warm * (1 + plan.dt / dt_c) / 2 + snaps * plan.dt / dt_c, abs=1.0)
+    # twice the clustered speed: the clustered part twice the steps
+    cfg2, case2, plan2 = scene(max_courant=0.5, speed=23.2)
+    n2 = cost.fluid_steps(case2, cfg2, plan2)
+    assert n2 - n == pytest.approx((warm / 2 + snaps) * plan.dt / dt_c, rel=1e-3)
+    # and the estimate's cost scales with the steps (MP-PIC: one particle step per step)
+    e1, e2 = cost.estimate(case, cfg, plan), cost.estimate(case2, cfg2, plan2)
+    assert e1.dem_steps == e1.cfd_steps == n
+    assert e2.core_hours / e1.core_hours == pytest.approx(n2 / n)
+
+
+def test_dpmfoam_collision_sub_cycles_do_not_grow_with_a_shrinking_fluid_step():
+    cfg, case, plan = scene(max_courant=0.5, speed=11.6, backend="dpmfoam")
+    est = cost.estimate(case, cfg, plan)
+    assert est.cfd_steps > plan.total_steps
+    assert est.dem_steps == max(est.cfd_steps, plan.total_steps * plan.foam_subcycles)
+
+
+def test_cfdem_takes_no_adjustable_step():
+    cfg = copy.deepcopy(config.validate(config.load("clusters")))
+    case = config.cases(cfg)[0]
+    plan = plan_case(case, cfg)
+    cfg["backend"] = "cfdem"
+    cfg["solver"]["max_courant"] = 0.5  # refused by config.validate; the model ignores it too
+    assert cost.fluid_steps(case, cfg, plan) == plan.total_steps
+
+
+def write_leg(root: Path, start: float, rows) -> Path:
+    d = root / f"{start:.12g}"
+    d.mkdir(parents=True, exist_ok=True)
+    f = d / "steps.dat"
+    with f.open("a") as out:
+        if f.stat().st_size == 0:
+            out.write("# Time  ExecutionTime [CPU-s]  ClockTime [s]  collision sub-cycles  Co\n")
+        for r in rows:
+            out.write(" ".join(f"{v:.12g}" for v in r) + "\n")
+    return f
+
+
+def leg(start, n, dt, cpu_per_step, first=3.0):
+    """n steps from ``start``: clocks from the leg's own start, a start-up on the first."""
+    return [
+        (start + (k + 1) * dt, first + k * cpu_per_step, first + k * cpu_per_step, 1, 0.4)
+        for k in range(n)
+    ]
+
+
+def test_the_record_joins_legs_and_counts_a_killed_legs_redone_steps_once(tmp_path):
+    dt = 0.01
+    # leg 1: 0 -> 0.5 written, killed at 0.63 (13 steps past its last write at 0.5)
+    write_leg(tmp_path, 0.0, leg(0.0, 63, dt, 1.0))
+    # leg 2 resumes from 0.5, is killed after 4 steps, rerun from 0.5 (same file, clock
+    # restarted) and runs 50 steps at 2 s
+    write_leg(tmp_path, 0.5, leg(0.5, 4, dt, 9.0))
+    write_leg(tmp_path, 0.5, leg(0.5, 50, dt, 2.0))
+    files = sorted(tmp_path.glob("*/steps.dat"))
+    rec = cost.read_steps(files)
+    assert rec.legs == 3
+    assert rec.t.size == 50 + 50  # 0.01 .. 0.5, then 0.51 .. 1.0 once
+    assert np.all(np.diff(rec.t) > 0)
+    assert rec.dt.sum() == pytest.approx(1.0)
+    # leg 1: 3 s start-up + 49 s up to its last write; the killed 4-step leg: nothing (cut
+    # at the rerun's start, before its first row); the rerun: 3 + 49 x 2 s
+    assert rec.wall_s == pytest.approx((3 + 49) + (3 + 49 * 2))
+    assert rec.cpu_s == rec.wall_s
+    # the order of the files does not matter
+    assert cost.read_steps(files[::-1]).wall_s == rec.wall_s
+
+
+def test_the_record_of_committed_copies_takes_the_starts_given(tmp_path):
+    a = write_leg(tmp_path / "a", 0.0, leg(0.0, 10, 0.1, 1.0))
+    b = write_leg(tmp_path / "b", 0.0, leg(1.0, 10, 0.1, 1.0))
+    rec = cost.read_steps([b, a], starts=[1.0, 0.0])
+    assert rec.t.size == 20 and math.isclose(rec.t[-1], 2.0)
+    with pytest.raises(ValueError, match="no per-step record"):
+        cost.read_steps([])
+    bad = tmp_path / "bad.dat"
+    bad.write_text("0.1 2 3\n")
+    with pytest.raises(ValueError, match="5 columns"):
+        cost.read_steps([bad], starts=[0.0])
