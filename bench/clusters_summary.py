@@ -138,6 +138,7 @@ def record_rates(steps: list[Path], c, cfg, window: float) -> None:
         return float(dwall[idx].sum()), core / work
 
     max_co = cfg["solver"].get("max_courant")
+    plan = plan_case(c, cfg)
     v_t = physics.wen_yu_terminal_velocity(c.d_p, 0.0, c.material)
     edges = np.arange(math.floor(t.min() / tau), t.max() / tau + window, window)
     parts, speeds = [], []
@@ -148,8 +149,13 @@ def record_rates(steps: list[Path], c, cfg, window: float) -> None:
             span = float(dt[idx].sum()) / tau
             parts.append(f"{a:g}-{b:g} tau_p: {wall / span / 60:.1f} min/tau_p, {r:.2e}")
             if max_co is not None:  # the gas speed the adjustable step was set by
-                speed = float(max_co) * c.cell_size / float(np.median(dt[idx])) / v_t
-                speeds.append(f"{a:g}-{b:g}: {idx.size / span:.0f} steps/tau_p, {speed:.1f}")
+                step = float(np.median(dt[idx]))
+                speed = float(max_co) * c.cell_size / step / v_t
+                capped = step >= 0.999 * plan.dt  # at maxDeltaT: the speed is at most this
+                speeds.append(
+                    f"{a:g}-{b:g}: {idx.size / span:.0f} steps/tau_p, "
+                    f"{'<= ' if capped else ''}{speed:.1f}"
+                )
     wall, r = rate(np.arange(t.size))
     print(
         f"core-s per {unit} from the record (wall x {tasks} tasks, cell part at "
@@ -160,12 +166,11 @@ def record_rates(steps: list[Path], c, cfg, window: float) -> None:
         f"({r / model:.2f}x the model's)"
     )
     if speeds:
-        plan = plan_case(c, cfg)
         span = float(dt.sum()) / tau
         print(
             f"adjustable step (maxCo {max_co:g}): per {window:g} tau_p the steps per tau_p and "
-            f"the gas speed that sets the step, maxCo dx / dt, in Wen & Yu v_t (the plan's "
-            f"step caps it at {tau / plan.dt:.0f} steps/tau_p; the cost model's clustered "
+            f"the gas speed that sets the step, maxCo dx / dt, in Wen & Yu v_t ('<=': at the "
+            f"plan's step, the cap, {tau / plan.dt:.0f} steps/tau_p; the cost model's clustered "
             f"speed: {float(cfg['cost']['clustered_gas_speed_vt']):g}): " + "; ".join(speeds)
         )
         print(

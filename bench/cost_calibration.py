@@ -47,13 +47,15 @@ def measured(
     where a first run's copies exist) and the number of chunk files read; where the run's
     per-step record is committed (``<scene>_steps_<case>_<start>.dat``), the record's instead
     (the solver's own clocks, every leg, a killed leg's steps after its last write not
-    counted: a killed job leaves no benchmark; CPU: the master rank's x ``tasks``) and minus
-    the number of its legs, and its fluid steps (None from the benchmarks)."""
+    counted: a killed job leaves no benchmark; CPU: the master rank's x ``tasks``, so the
+    shared-cores check sees the master only) and the number of its legs, and its fluid steps
+    (None from the benchmarks). The record's clocks leave out decomposePar, reconstructPar
+    and the MPI start-up, which the benchmarks hold (a few per cent of a long run)."""
     record = sorted(figures.glob(f"{scene}_steps_{case}_*.dat"))
     if record:
         # the record's files named as the runner names them, <start>/steps.dat
         rec = cost.read_steps(record, starts=[float(f.stem.rsplit("_", 1)[1]) for f in record])
-        return rec.wall_s, rec.cpu_s * tasks, -rec.legs, int(rec.t.size)
+        return rec.wall_s, rec.cpu_s * tasks, rec.legs, int(rec.t.size)
     files = sorted(figures.glob(f"{scene}_benchmark_{case}.chunk*.tsv"))
     first = sorted(figures.glob(f"{scene}_first-run_benchmark_{case}.chunk*.tsv"))
     tables = [pd.read_csv(f, sep="\t") for f in files]
@@ -93,6 +95,7 @@ def compare(figures: Path, scenes: list[str] | None = None) -> list[dict]:
             f.name.split("_benchmark_")[0].removesuffix("_first-run")
             for f in figures.glob("*_benchmark_*.tsv")
         }
+        | {f.name.split("_steps_")[0] for f in figures.glob("*_steps_*.dat")}
     )
     rows = []
     for scene in scenes:
@@ -105,7 +108,7 @@ def compare(figures: Path, scenes: list[str] | None = None) -> list[dict]:
             if n == 0:
                 continue
             row = {"scene": scene, "case": case.name, "backend": backend, "chunks": n,
-                   "wall_s": wall, "cpu_s": cpu}  # fmt: skip
+                   "wall_s": wall, "cpu_s": cpu, "steps": steps}  # fmt: skip
             p = plan_case(case, cfg)
             if stale := schedule_changed(figures, scene, case.name, p):
                 rows.append(row | {"stale": stale})
@@ -136,7 +139,6 @@ def compare(figures: Path, scenes: list[str] | None = None) -> list[dict]:
                     # per step the record counted, else the model's count (the plan's for a
                     # fixed step, cost.fluid_steps' estimate for an adjustable one)
                     "cpu_per_step_rank": cpu / (tasks * (steps or est.cfd_steps)),
-                    "steps": steps,
                     "model_steps": est.cfd_steps,
                 }
             )
@@ -144,12 +146,15 @@ def compare(figures: Path, scenes: list[str] | None = None) -> list[dict]:
 
 
 def suggested(rows: list[dict]) -> dict[str, tuple[float, int, float]]:
-    """Per backend: the geometric mean of the compared runs' measured figures, their number,
-    and the model's figure."""
+    """Per backend: the geometric mean of the compared fixed-step runs' measured figures
+    (an adjustable-step run's per-step record is reported, not averaged in: its CPU per step
+    rises as it clusters, which the model's fixed figure does not follow), their number, and
+    the model's figure."""
     out = {}
-    for backend in sorted({r["backend"] for r in rows if "ratio" in r}):
-        figs = [r["figure_measured"] for r in rows if "ratio" in r and r["backend"] == backend]
-        model = next(r["figure_model"] for r in rows if "ratio" in r and r["backend"] == backend)
+    fixed = [r for r in rows if "ratio" in r and not r["steps"]]
+    for backend in sorted({r["backend"] for r in fixed}):
+        figs = [r["figure_measured"] for r in fixed if r["backend"] == backend]
+        model = next(r["figure_model"] for r in fixed if r["backend"] == backend)
         out[backend] = (math.exp(sum(math.log(f) for f in figs) / len(figs)), len(figs), model)
     return out
 
@@ -166,25 +171,30 @@ def main(argv: list[str] | None = None) -> int:
     worst = 0.0
     rows = compare(args.figures, args.scenes)
     for r in rows:
-        legs = f"{-r['chunks']} legs (step record)" if r["chunks"] < 0 else r["chunks"]
+        legs = f"{r['chunks']} legs (step record)" if r.get("steps") else r["chunks"]
         head = f"{r['scene']}\t{r['case']}\t{r['backend']}\t{legs}\t{r['wall_s']:.0f}\t"
         head += f"{r['cpu_s']:.0f}"
         if "stale" in r:
             print(f"{head}\t{r['stale']}")
             continue
-        worst = max(worst, abs(r["ratio"] - 1.0))
+        if not r["steps"]:
+            worst = max(worst, abs(r["ratio"] - 1.0))
         print(
             f"{head}\t{r['model_s']:.0f}\t{r['model_safety_s']:.0f}\t{r['ratio']:.2f}\t"
             f"{r['figure_model']:.2e}\t{r['figure_measured']:.2e}\t{r['cpu_per_step_rank']:.3g}"
         )
     for r in rows:
-        if r.get("steps"):
+        if r["steps"] and "ratio" in r:
             print(
-                f"{r['scene']} {r['case']}: the step record counts {r['steps']} fluid steps, "
-                f"the cost model {r['model_steps']} ({r['steps'] / r['model_steps']:.2f}x); "
-                f"CPU-s per recorded step and rank {r['cpu_per_step_rank']:.3g}"
+                f"{r['scene']} {r['case']} (adjustable step): the step record counts "
+                f"{r['steps']} fluid steps, the cost model {r['model_steps']} "
+                f"({r['steps'] / r['model_steps']:.2f}x); its wall time is "
+                f"{r['ratio']:.2f}x the model's"
             )
-    print(f"largest |measured/model - 1| (model without its safety factor): {worst:.0%}")
+    print(
+        "largest |measured/model - 1| over the fixed-step runs (model without its safety "
+        f"factor): {worst:.0%}"
+    )
     for backend, figs in sorted(suggested(rows).items()):
         print(
             f"{backend}: the geometric mean of the measured figures is {figs[0]:.2e} over "

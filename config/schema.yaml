@@ -185,7 +185,7 @@ properties:
       mem_particle_bytes: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, default: 2000}
       mem_cell_bytes: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, default: 5000}
       mem_base_mb_per_task: {type: number, minimum: 0, maximum: 1.0e+7, default: 300}
-      clustered_gas_speed_vt: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 11.6, description: "with solver.max_courant: the largest gas speed in the box once clusters have formed, in units of the Wen & Yu v_t, which sets the adjustable step the cost model counts (cost.fluid_steps; 11.6: the clusters scene's long run, 50 um at <phi> 0.1, its step at saturation, bench/cost_calibration.py)"}
+      clustered_gas_speed_vt: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 11.6, description: "with solver.max_courant: the largest gas speed in the box once clusters have formed, in units of the Wen & Yu v_t, which sets the adjustable step the cost model counts (cost.fluid_steps; 11.6: the clusters scene's long run, 50 um at <phi> 0.1, the step it took over 20-26 tau_p, printed by bench/clusters_summary.py from its per-step record)"}
       max_runtime_h: {type: number, exclusiveMinimum: 0, maximum: 1.0e+5, default: 48, description: "the queue's wall limit per job: longer runs go in restart chunks"}
       safety: {type: number, minimum: 1, maximum: 100, default: 1.5}
   cluster:

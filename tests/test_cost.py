@@ -51,25 +51,72 @@ def test_the_adjustable_step_count_lies_between_homogeneous_and_clustered_throug
     dt_c = cost.clustered_step(case, cfg, plan)
     all_clustered = plan.end_time / dt_c
     assert plan.total_steps < n < all_clustered
-    # the snapshot intervals are all clustered, the warm-up is the mean of the two rates
-    warm = plan.warmup_intervals * plan.steps_per_snapshot
-    snaps = plan.snapshots * plan.steps_per_snapshot
-    assert n == pytest.approx(warm * (1 + plan.dt / dt_c) / 2 + snaps * plan.dt / dt_c, abs=1.0)
-    # twice the clustered speed: the clustered part twice the steps
+    per = cost.interval_steps(case, cfg, plan)
+    # the steps per interval never fall, start near the plan's and end at the clustered
+    # step's over every snapshot interval
+    assert all(b >= a for a, b in zip(per, per[1:], strict=False))
+    k = plan.steps_per_snapshot
+    assert k < per[0] < 1.05 * k
+    assert per[-plan.snapshots :] == [pytest.approx(k * plan.dt / dt_c)] * plan.snapshots
+    # the warm-up's steps: the time integral of a rate rising linearly from 1/dt to 1/dt_c
+    warm_time = plan.warmup_intervals * k * plan.dt
+    assert sum(per[: plan.warmup_intervals]) == pytest.approx(
+        warm_time * (1 / plan.dt + 1 / dt_c) / 2
+    )
+    # twice the clustered speed: more steps, and the estimate's cost follows the steps
     cfg2, case2, plan2 = scene(max_courant=0.5, speed=23.2)
     n2 = cost.fluid_steps(case2, cfg2, plan2)
-    assert n2 - n == pytest.approx((warm / 2 + snaps) * plan.dt / dt_c, rel=1e-3)
-    # and the estimate's cost scales with the steps (MP-PIC: one particle step per step)
+    assert 1.5 * n < n2 < 2 * n
     e1, e2 = cost.estimate(case, cfg, plan), cost.estimate(case2, cfg2, plan2)
     assert e1.dem_steps == e1.cfd_steps == n
-    assert e2.core_hours / e1.core_hours == pytest.approx(n2 / n)
+    assert e2.core_hours > 1.5 * e1.core_hours
 
 
-def test_dpmfoam_collision_sub_cycles_do_not_grow_with_a_shrinking_fluid_step():
+def test_the_costliest_chunk_sets_the_queue_time_and_the_chunk_count():
+    cfg, case, plan = scene(max_courant=0.5, speed=11.6)
+    est = cost.estimate(case, cfg, plan)
+    per = cost.interval_steps(case, cfg, plan)
+    ends = [0, *cost.chunk_intervals(plan, est.chunks)]
+    shares = [sum(per[a:b]) / sum(per) for a, b in zip(ends, ends[1:], strict=False)]
+    # the last chunk holds the clustered snapshot intervals: the costliest
+    assert est.largest_chunk_share == pytest.approx(max(shares)) == pytest.approx(shares[-1])
+    assert est.largest_chunk_share > 1.0 / est.chunks
+    assert est.runtime_min_per_chunk == math.ceil(60 * est.wall_hours * max(shares))
+    # and the costliest chunk fits the queue's limit, with the fewest chunks that do
+    limit = float(cfg["cost"]["max_runtime_h"])
+    assert est.wall_hours * est.largest_chunk_share <= limit
+    if est.chunks > math.ceil(est.wall_hours / limit):
+        fewer = cost.chunk_intervals(plan, est.chunks - 1)
+        e = [0, *fewer]
+        assert (
+            est.wall_hours * max(sum(per[a:b]) for a, b in zip(e, e[1:], strict=False)) / sum(per)
+            > limit
+        )
+    # a fixed step: every chunk the mean one, as before
+    cfg, case, plan = scene(max_courant=None)
+    est = cost.estimate(case, cfg, plan)
+    assert est.largest_chunk_share == pytest.approx(1 / est.chunks)
+
+
+def test_dpmfoam_collision_sub_cycles_follow_the_shrinking_fluid_step():
     cfg, case, plan = scene(max_courant=0.5, speed=11.6, backend="dpmfoam")
     est = cost.estimate(case, cfg, plan)
     assert est.cfd_steps > plan.total_steps
-    assert est.dem_steps == max(est.cfd_steps, plan.total_steps * plan.foam_subcycles)
+    # a shorter fluid step needs no more sub-cycles per unit time: about the plan's total
+    # (the ceil per step moves it a little either way), never fewer than one per fluid step
+    fixed = plan.total_steps * plan.foam_subcycles
+    assert est.dem_steps >= est.cfd_steps
+    assert 0.95 * fixed < est.dem_steps < 1.5 * fixed
+    v_t = physics.wen_yu_terminal_velocity(case.d_p, 0.0, case.material)
+    sub_c = physics.openfoam_subcycles(
+        case.d_p,
+        case.material,
+        cost.clustered_step(case, cfg, plan),
+        cfg["solver"]["impact_speed_vt"] * v_t,
+        cfg["solver"]["collision_resolution_steps"],
+    )
+    per = cost.interval_steps(case, cfg, plan)
+    assert est.dem_steps >= sub_c * sum(per[-plan.snapshots :])
 
 
 def test_cfdem_takes_no_adjustable_step():
@@ -94,9 +141,16 @@ def write_leg(root: Path, start: float, rows) -> Path:
 
 
 def leg(start, n, dt, cpu_per_step, first=3.0):
-    """n steps from ``start``: clocks from the leg's own start, a start-up on the first."""
+    """n steps from ``start``: clocks from the leg's own start, a start-up on the first;
+    the wall clock runs 1.25x the CPU (so a swap of the columns shows)."""
     return [
-        (start + (k + 1) * dt, first + k * cpu_per_step, first + k * cpu_per_step, 1, 0.4)
+        (
+            start + (k + 1) * dt,
+            first + k * cpu_per_step,
+            1.25 * (first + k * cpu_per_step),
+            1 + k % 3,
+            0.4,
+        )
         for k in range(n)
     ]
 
@@ -111,16 +165,31 @@ def test_the_record_joins_legs_and_counts_a_killed_legs_redone_steps_once(tmp_pa
     write_leg(tmp_path, 0.5, leg(0.5, 50, dt, 2.0))
     files = sorted(tmp_path.glob("*/steps.dat"))
     rec = cost.read_steps(files)
-    assert rec.legs == 3
+    assert rec.legs == 2  # the killed 4-step leg kept nothing
     assert rec.t.size == 50 + 50  # 0.01 .. 0.5, then 0.51 .. 1.0 once
     assert np.all(np.diff(rec.t) > 0)
     assert rec.dt.sum() == pytest.approx(1.0)
     # leg 1: 3 s start-up + 49 s up to its last write; the killed 4-step leg: nothing (cut
     # at the rerun's start, before its first row); the rerun: 3 + 49 x 2 s
-    assert rec.wall_s == pytest.approx((3 + 49) + (3 + 49 * 2))
-    assert rec.cpu_s == rec.wall_s
+    assert rec.cpu_s == pytest.approx((3 + 49) + (3 + 49 * 2))
+    assert rec.wall_s == pytest.approx(1.25 * rec.cpu_s)
+    assert rec.subcycles.max() == 3 and rec.subcycles.min() == 1
     # the order of the files does not matter
     assert cost.read_steps(files[::-1]).wall_s == rec.wall_s
+
+
+def test_a_rerun_is_told_by_its_cpu_clock_alone_and_an_empty_leg_is_skipped(tmp_path):
+    # a rerun whose times do not go back (other first steps) and whose wall clock, in whole
+    # seconds, does not either: its CPU clock restarts
+    f = write_leg(tmp_path, 0.0, [(0.1, 5.0, 6, 1, 0.1), (0.2, 7.0, 8, 1, 0.1)])
+    write_leg(tmp_path, 0.0, [(0.25, 2.0, 8, 1, 0.1), (0.35, 4.0, 9, 1, 0.1)])
+    header_only = tmp_path / "0.35" / "steps.dat"
+    header_only.parent.mkdir()
+    header_only.write_text("# Time  ExecutionTime  ClockTime  sub-cycles  Co\n")
+    rec = cost.read_steps([f, header_only])
+    # the first leg cut at the rerun's start (0): nothing kept; the rerun whole
+    assert rec.legs == 1 and rec.t.tolist() == [0.25, 0.35]
+    assert rec.cpu_s == pytest.approx(4.0)
 
 
 def test_the_record_of_committed_copies_takes_the_starts_given(tmp_path):

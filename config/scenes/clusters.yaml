@@ -7,8 +7,9 @@
 # (relaxation damping, stochastic isotropy). OpenFOAM's adjustable step at maxCo 0.5, capped at
 # the step of a Courant number of 0.15 at 2 v_t: the gas speed in the heterogeneous state grows
 # (a fixed step at 0.3 stalled at a Courant maximum of 1.3; at 0.15 it reached 1.09), and the
-# step shrinks with it (cost.clustered_gas_speed_vt). Restart chunks of under an hour by the
-# cost model (3 here), so that a session can stop between them and resume.
+# step shrinks with it (cost.clustered_gas_speed_vt). Restart chunks of at most 1.25 h by the
+# cost model, safety factor included (3 here: the last, clustered one is the costliest), so
+# that a session can stop between them and resume.
 # MP-PIC data carry a particle-stress model, not contacts: explore with it, quote DEM.
 scene: clusters
 purpose: closure
@@ -28,7 +29,7 @@ solver:
   max_courant: 0.5
   mppic: {p_solid: 0.1}
 cost:
-  max_runtime_h: 1.0
+  max_runtime_h: 1.25
 analysis:
   filter_cells: [1, 3, 5, 7]
   parcel_sizes: [1, 8, 27]

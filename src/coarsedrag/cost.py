@@ -16,10 +16,11 @@ particle step per fluid step.
 
 Fluid steps are the plan's for a fixed step. With OpenFOAM's adjustable step
 (``solver.max_courant``) the step shrinks as clusters raise the largest gas speed in the box:
-the model takes that speed to grow linearly over the warm-up from the plan's (its ``cfl`` at
-``impact_speed_vt`` v_t, the step's cap) to ``cost.clustered_gas_speed_vt`` v_t and to stay
-there through the snapshots (``fluid_steps``; the figure is measured from a clustering run's
-per-step record, ``read_steps``, by bench/cost_calibration.py).
+the model takes the steps per second to rise linearly over the warm-up from the plan's (its
+step is the cap) to those of maxCo at ``cost.clustered_gas_speed_vt`` v_t and to stay there
+through the snapshots (``interval_steps``; the figure is measured from a clustering run's
+per-step record, ``read_steps``, by bench/clusters_summary.py). A restart chunk's queue time
+is that of the costliest chunk.
 
 A run longer than the queue's wall limit (``cost.max_runtime_h``, with the ``safety``
 factor) is split into restart chunks that each end on a snapshot time; the workflow runs
@@ -29,6 +30,7 @@ them as successive jobs (see ``chunk_end_times``).
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -53,11 +55,12 @@ class Estimate:
     mem_mb_per_task: float
     chunks: int
     chunk_ends: tuple[float, ...]
+    largest_chunk_share: float = 1.0  # the costliest chunk's share of the run
 
     @property
     def runtime_min_per_chunk(self) -> int:
-        """The SLURM ``runtime`` [min] of one chunk, with the safety factor included."""
-        return max(10, math.ceil(60.0 * self.wall_hours / self.chunks))
+        """The SLURM ``runtime`` [min] of one chunk (the costliest), safety factor included."""
+        return max(10, math.ceil(60.0 * self.wall_hours * self.largest_chunk_share))
 
     def describe(self) -> str:
         return (
@@ -81,9 +84,10 @@ def estimate(case: Case, cfg: Mapping[str, Any], plan: Plan) -> Estimate:
     tasks = int(cfg["solver"]["tasks"])
     per_step = {"mppic": 1, "dpmfoam": plan.foam_subcycles}.get(backend, plan.collision_substeps)
     cfd_steps = fluid_steps(case, cfg, plan)
-    # DPMFoam's sub-cycles resolve the contacts in time, whatever the fluid step: their
-    # number over the run is the plan's, and at least one per fluid step
-    dem_steps = cfd_steps if backend == "mppic" else max(cfd_steps, plan.total_steps * per_step)
+    if backend == "dpmfoam":
+        dem_steps = max(cfd_steps, _dpmfoam_subcycles(case, cfg, plan))
+    else:
+        dem_steps = cfd_steps * per_step
     cells = math.prod(case.shape)
     n = case.n_particles
     core_s = (
@@ -97,8 +101,20 @@ def estimate(case: Case, cfg: Mapping[str, Any], plan: Plan) -> Estimate:
         / 1e6
         * par["safety"]
     )
-    chunks = max(1, math.ceil(wall_h / par["max_runtime_h"]))
-    chunks = min(chunks, plan.warmup_intervals + plan.snapshots)
+    intervals = plan.warmup_intervals + plan.snapshots
+    chunks = min(max(1, math.ceil(wall_h / par["max_runtime_h"])), intervals)
+    per = interval_steps(case, cfg, plan)
+
+    def share(n: int) -> float:
+        """The costliest of ``n`` chunks' share of the run (fixed step: the mean chunk)."""
+        if all(x == per[0] for x in per):
+            return 1.0 / n
+        ends = [0, *chunk_intervals(plan, n)]
+        return max(sum(per[a:b]) for a, b in zip(ends[:-1], ends[1:], strict=True)) / sum(per)
+
+    # an adjustable step's later chunks take more steps: enough chunks that the costliest fits
+    while chunks < intervals and wall_h * share(chunks) > par["max_runtime_h"]:
+        chunks += 1
     return Estimate(
         case.name,
         backend,
@@ -112,6 +128,7 @@ def estimate(case: Case, cfg: Mapping[str, Any], plan: Plan) -> Estimate:
         mem,
         chunks,
         tuple(chunk_end_times(plan, chunks)),
+        share(chunks),
     )
 
 
@@ -127,17 +144,47 @@ def clustered_step(case: Case, cfg: Mapping[str, Any], plan: Plan) -> float | No
     return min(plan.dt, float(max_co) * case.cell_size / speed)
 
 
-def fluid_steps(case: Case, cfg: Mapping[str, Any], plan: Plan) -> int:
-    """The fluid steps of the run: the plan's for a fixed step; for the adjustable step the
-    warm-up at steps per second rising linearly from the plan's to the clustered step's
-    (``clustered_step``) and the snapshot intervals at the clustered step."""
+def interval_steps(case: Case, cfg: Mapping[str, Any], plan: Plan) -> list[float]:
+    """The fluid steps of each snapshot interval of the run (warm-up ones first): the
+    plan's for a fixed step; for the adjustable step the steps per second rise linearly
+    over the warm-up from the plan's to the clustered step's (``clustered_step``: the record
+    of the `clusters` run shows them rising from a few tau_p on, the step leaving the plan's
+    cap long before the gas speed it would take a linear rise of the speed to) and stay at
+    the clustered step's through the snapshot intervals."""
+    n_warm, n = plan.warmup_intervals, plan.warmup_intervals + plan.snapshots
     dt_c = clustered_step(case, cfg, plan)
     if dt_c is None:
-        return plan.total_steps
+        return [float(plan.steps_per_snapshot)] * n
+    ratio = plan.dt / dt_c  # the clustered steps per planned one
+    out = []
+    for i in range(n):
+        if i < n_warm:  # the rate's mean over interval i of the warm-up's linear rise
+            out.append(plan.steps_per_snapshot * (1.0 + (ratio - 1.0) * (i + 0.5) / n_warm))
+        else:
+            out.append(plan.steps_per_snapshot * ratio)
+    return out
+
+
+def fluid_steps(case: Case, cfg: Mapping[str, Any], plan: Plan) -> int:
+    """The fluid steps of the run (``interval_steps`` summed; never fewer than the plan's)."""
+    return max(plan.total_steps, math.ceil(sum(interval_steps(case, cfg, plan)) - 1e-9))
+
+
+def _dpmfoam_subcycles(case: Case, cfg: Mapping[str, Any], plan: Plan) -> int:
+    """DPMFoam's collision sub-cycles over the run: per interval its own count
+    (``physics.openfoam_subcycles`` at the expected impact speed) for that interval's mean
+    step."""
+    solver = cfg["solver"]
+    v_t = physics.wen_yu_terminal_velocity(case.d_p, 0.0, case.material)
+    u_ref = solver["impact_speed_vt"] * v_t
     interval = plan.steps_per_snapshot * plan.dt
-    warm = plan.warmup_intervals * interval * 0.5 * (1.0 / plan.dt + 1.0 / dt_c)
-    snaps = plan.snapshots * interval / dt_c
-    return max(plan.total_steps, math.ceil(warm + snaps - 1e-9))
+    total = 0.0
+    for steps in interval_steps(case, cfg, plan):
+        sub = physics.openfoam_subcycles(
+            case.d_p, case.material, interval / steps, u_ref, solver["collision_resolution_steps"]
+        )
+        total += steps * sub
+    return math.ceil(total - 1e-9)
 
 
 @dataclass(frozen=True)
@@ -168,19 +215,24 @@ def read_steps(files: list[Path], starts: list[float] | None = None) -> StepReco
     steps.dat``: Time, ExecutionTime, ClockTime, sub-cycles, Courant max; each leg's clocks
     count from its own start). A leg killed after its last write is rerun from that write,
     so each leg is cut at the next leg's start: the steps redone are counted once, the work
-    lost is not counted (it is not what the model estimates). ``starts``: each file's leg
+    lost is not counted (it is not what the model estimates). The last leg is kept whole (a
+    run still going, or one killed for good: its steps past the last write count). ``legs``:
+    the legs that kept a step. ``starts``: each file's leg
     start where the files are not named ``<start>/steps.dat`` (committed copies)."""
     import numpy as np
 
     legs = []
     for k, f in enumerate(files):
-        rec = np.loadtxt(f, ndmin=2)
+        with warnings.catch_warnings():  # a leg that wrote no step: its header alone
+            warnings.simplefilter("ignore", UserWarning)
+            rec = np.loadtxt(f, ndmin=2)
         if rec.size == 0:
             continue
         if rec.ndim != 2 or rec.shape[1] < 5:
             raise ValueError(f"{f}: expected 5 columns per step (Time ExecutionTime ...)")
         # a leg rerun from the same start appends to its file: its clock starts again
-        back = (np.diff(rec[:, 0]) <= 0) | (np.diff(rec[:, 2]) < 0)
+        step = np.diff(rec, axis=0)
+        back = (step[:, 0] <= 0) | (step[:, 1] < 0) | (step[:, 2] < 0)
         cuts = [0, *(np.flatnonzero(back) + 1), len(rec)]
         start = float(f.parent.name) if starts is None else float(starts[k])
         legs += [(start, rec[a:b]) for a, b in zip(cuts[:-1], cuts[1:], strict=True)]
@@ -192,7 +244,8 @@ def read_steps(files: list[Path], starts: list[float] | None = None) -> StepReco
         prev = np.vstack([[start, 0.0, 0.0, 1.0, 0.0], rec])
         keep = rec[:, 0] <= nxt * (1.0 + 1e-12)
         inc = np.diff(prev, axis=0)[keep]
-        parts.append((rec[keep], inc))
+        if keep.any():
+            parts.append((rec[keep], inc))
     if not parts:
         raise ValueError("no per-step record: " + ", ".join(str(f) for f in files[:3]))
     rec = np.concatenate([p[0] for p in parts])
@@ -271,10 +324,15 @@ def write_table(cfg: Mapping[str, Any], out: Path) -> Path:
     return Path(out)
 
 
-def chunk_end_times(plan: Plan, chunks: int) -> list[float]:
-    """End times of ``chunks`` restart chunks: the run's snapshot intervals (warm-up ones
-    included) shared out as evenly as whole intervals allow; the last ends at the end time."""
+def chunk_intervals(plan: Plan, chunks: int) -> list[int]:
+    """The snapshot interval (warm-up ones included) each of ``chunks`` restart chunks ends
+    at: the intervals shared out as evenly as whole intervals allow."""
     intervals = plan.warmup_intervals + plan.snapshots
     chunks = max(1, min(int(chunks), intervals))
-    ends = [round(intervals * (k + 1) / chunks) for k in range(chunks)]
-    return [e * plan.steps_per_snapshot * plan.dt for e in ends]
+    return [round(intervals * (k + 1) / chunks) for k in range(chunks)]
+
+
+def chunk_end_times(plan: Plan, chunks: int) -> list[float]:
+    """End times of ``chunks`` restart chunks (``chunk_intervals``); the last ends at the
+    end time."""
+    return [e * plan.steps_per_snapshot * plan.dt for e in chunk_intervals(plan, chunks)]
