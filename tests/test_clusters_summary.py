@@ -51,7 +51,9 @@ def test_a_drive_log_copy_is_not_taken_for_a_case_check(tmp_path):
     assert (res / "runs" / "d50_phi0.100" / "coarsedrag.drive.json").is_file()
 
 
-@pytest.mark.parametrize("scene", ["clusters-small", "clusters-2l", "clusters", "clusters-fr88"])
+@pytest.mark.parametrize(
+    "scene", ["clusters-small", "clusters-2l", "clusters-20tau", "clusters", "clusters-fr88"]
+)
 def test_the_committed_printout_is_what_the_script_prints_from_the_copies(scene):
     out = subprocess.run(
         [sys.executable, str(ROOT / "bench/clusters_summary.py"), scene,
