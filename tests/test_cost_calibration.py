@@ -63,14 +63,11 @@ def test_the_adjustable_step_model_counts_the_steps_the_solver_took():
     assert [r["scene"] for r in rows] == ["clusters"], rows
     r = rows[0]
     assert r["steps"] == pytest.approx(r["model_steps"], rel=0.10)
-    assert (
-        r["model_steps"]
-        > 1.3
-        * plan_case(
-            config.cases(config.validate(config.load("clusters")))[0],
-            config.validate(config.load("clusters")),
-        ).total_steps
-    )  # the plan's fixed count would be far off
+    cfg = config.validate(config.load("clusters"))
+    plan = plan_case(config.cases(cfg)[0], cfg)
+    # the plan's fixed count would be far off, for the model and for the run
+    assert r["model_steps"] > 1.3 * plan.total_steps
+    assert r["steps"] > 1.3 * plan.total_steps
 
 
 def test_the_committed_printout_is_what_the_script_prints(capsys):
