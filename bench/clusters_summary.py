@@ -104,6 +104,37 @@ def step_cost(res: Path, case: str, window: float = 5.0) -> None:
             sub = np.where(rec.subcycles > 1, rec.subcycles, np.nan)  # no log line for 1
             print_windows(f"the record's {rec.legs} legs", rec.t, np.cumsum(rec.cpu), sub)
     record_rates(steps, c, cfg, window)
+    leg_ages(steps)
+
+
+def leg_ages(steps: list[Path], min_steps: int = 50) -> None:
+    """The CPU-s per fluid step within each leg of at least ``min_steps`` steps: the median over
+    its first and its last fifth (medians: the steps that write are few), and across each
+    restart the last fifth before against the first fifth after. A cost that rises within
+    legs and falls back at restarts is not the physics (the state is the same across a
+    restart); bench/restart_cost.py measures restarts on one machine."""
+    import numpy as np
+
+    legs = []
+    for f in steps:
+        rec = np.loadtxt(f, ndmin=2)
+        if rec.ndim == 2 and len(rec) > min_steps:
+            inc = np.diff(rec[:, 1])
+            n = max(len(inc) // 5, 1)
+            legs.append((float(rec[0, 0]), len(inc), np.median(inc[:n]), np.median(inc[-n:])))
+    if not legs:
+        return
+    legs.sort()
+    print(
+        f"CPU-s per fluid step within each leg of > {min_steps} steps (median of its first -> "
+        "last fifth): "
+        + ", ".join(f"from t = {t:.4g} s ({n} steps) {a:.2f} -> {b:.2f}" for t, n, a, b in legs)
+    )
+    across = [
+        f"{legs[k][0]:.4g} s {legs[k - 1][3]:.2f} -> {legs[k][2]:.2f}" for k in range(1, len(legs))
+    ]
+    if across:
+        print("across each restart (last fifth before -> first fifth after): " + ", ".join(across))
 
 
 def record_rates(steps: list[Path], c, cfg, window: float) -> None:
@@ -178,6 +209,27 @@ def record_rates(steps: list[Path], c, cfg, window: float) -> None:
             f"{cost.fluid_steps(c, cfg, plan)} for the run's {plan.end_time / tau:.3g} tau_p "
             f"(the plan's fixed step: {plan.total_steps})"
         )
+
+
+def slip_against_drag(info: dict) -> None:
+    """The slip's change over the snapshots beside the drag's and the mixture-momentum
+    residual: a net force of R % of W on the mixture moves the drag by at most R % of W (on
+    the particles: by R M_g/M; on the gas: by R M_p/M), so a slip that rises at a steady drag
+    is a lower drag per slip (the heterogeneity), and at most R of its rise is the residual's."""
+    slip, ratio = info.get("slip_z"), info.get("drag_over_weight")
+    rate = info.get("mixture_rate")
+    if not slip or not ratio or rate is None:
+        print("slip against drag: the case check has no slip, drag or mixture-rate series")
+        return
+    rise = slip[-1] / slip[0] - 1
+    print(
+        f"slip against drag over the snapshots: slip {slip[0]:.4g} -> {slip[-1]:.4g} m/s "
+        f"({100 * rise:+.1f} %), drag / buoyant weight {min(ratio):.3f}-{max(ratio):.3f}; the "
+        f"mixture-momentum residual ({100 * rate:+.2f} % of W) moves the drag by at most "
+        f"{100 * abs(rate):.2f} % of W, and the slip with it (the drag rises a little faster than "
+        f"the slip at Re_p < 1): at most {abs(rate) / max(abs(rise), 1e-12):.0%} of the slip's "
+        "change"
+    )
 
 
 def drive_corrections(res: Path, case: str) -> None:
@@ -381,6 +433,7 @@ def main() -> int:
         print(f"largest Courant number printed: {info.get('courant_max')}")
         step_cost(res, info["case"], args.window_tau)
         drive_corrections(res, info["case"])
+        slip_against_drag(info)
         benchmarks += solver_cost(res, info["case"], args.earlier)
     variant_heterogeneity(res, args.copy)
     corr = pd.read_csv(res / "analysis" / "corrections.csv")

@@ -51,7 +51,8 @@ analysis:
   phi_bin_width: 0.02
   phi_bin_max: 0.64
   phi_max: 0.587            # Parmentier phi_max
-  min_bin_count: 30         # bins with fewer samples are flagged
+  min_bin_count: 30         # bins with fewer independent filter volumes are flagged
+  max_interval_width: 1.0   # bins whose interval is wider than this x |value| are flagged
   min_slip: 1.0e-6          # |filtered slip| below this [m/s]: sample counted, excluded from sum_num
   parcel_seed_fraction: 1.0 # share of particles seeding a parcel (speed/accuracy knob)
   parcel_seed: 0

@@ -125,6 +125,7 @@ properties:
       phi_bin_max: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.64}
       phi_max: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.587}
       min_bin_count: {type: integer, minimum: 1, default: 30}
+      max_interval_width: {type: number, exclusiveMinimum: 0, default: 1.0}
       min_slip: {type: number, minimum: 0, default: 1.0e-6}
       beyond:
         type: object

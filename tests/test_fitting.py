@@ -171,3 +171,30 @@ def test_the_analysis_divides_by_the_baseline_and_carries_its_uncertainty(tmp_pa
         summary["baseline"]["measured"] and "divided" in summary["baseline"]["compared_with_paper"]
     )
     assert json.loads((tmp_path / "summary.json").read_text())["baseline"]["values"]
+
+
+def test_determined_needs_a_finite_interval_no_wider_than_the_value():
+    got = fitting.determined([1.0, 1.0, -2.0, 1.0, np.nan], [0.6, 0.4, -2.9, np.nan, 0.0],
+                             [1.5, 1.5, -1.1, 1.2, 1.0], max_width=1.0)  # fmt: skip
+    assert got.tolist() == [True, False, True, False, False]
+
+
+def test_a_bin_whose_model_force_sums_to_about_zero_is_not_reliable():
+    """Hundreds of samples, but a model force that changes sign from snapshot to snapshot (packed
+    cells, a one-cell parcel filter): its interval spans the axis, so the bin is flagged, and
+    with it only the extrapolations that use it; the other bins stay reliable."""
+    tables = synthetic_tables(3)
+    for s, t in enumerate(tables["case"]):
+        row = (t["filter_dp"] == t["filter_dp"].max()) & (t["phi_lo"] == t["phi_lo"].min())
+        scale = t.loc[row, "sum_model_force"]
+        t.loc[row, "sum_model_force"] = scale * (0.02 if s % 2 else -0.015)
+    st = fitting.stack(tables)
+    corr, reps = fitting.correction_table(st, n_boot=100, seed=3, min_count=10)
+    bad = (corr["filter_dp"] == corr["filter_dp"].max()) & (corr["phi_lo"] == corr["phi_lo"].min())
+    assert corr.loc[bad, "n_effective"].iloc[0] >= 10  # not a counting problem
+    assert not corr.loc[bad, "determined"].iloc[0]
+    assert not corr.loc[bad, "reliable"].iloc[0]
+    assert corr.loc[~bad, "reliable"].all()
+    ext = fitting.extrapolate(corr, reps)
+    lowest = ext["phi_lo"] == ext["phi_lo"].min()
+    assert not ext.loc[lowest, "reliable"].any() and ext.loc[~lowest, "reliable"].all()

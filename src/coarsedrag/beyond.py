@@ -203,7 +203,10 @@ def run(
             if not got:
                 continue
             st = fitting.stack({name: got}, keys=binning.KEYS2)
-            corr, _ = fitting.correction_table(st, n_boot=n_boot, min_count=ana["min_bin_count"])
+            corr, _ = fitting.correction_table(
+                st, n_boot=n_boot, min_count=ana["min_bin_count"],
+                max_width=ana["max_interval_width"],
+            )  # fmt: skip
             corr.insert(0, "marker", kind)
             corr.insert(0, "Fr_p", case.froude)
             corr.insert(0, "case", name)

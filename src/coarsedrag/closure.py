@@ -55,7 +55,10 @@ COLUMNS = {
     "correction_hi": "95 % interval, upper",
     "raw": "the raw ratio (not divided by the baseline)",
     "baseline": "the self-induced-velocity baseline B(Delta_f) (NaN where not measured)",
-    "reliable": "enough independent filter volumes (intercepts: three reliable widths)",
+    "reliable": (
+        "enough independent filter volumes and a determined value (an interval no wider than "
+        "analysis.max_interval_width x the value; intercepts: three reliable widths)"
+    ),
 }
 
 

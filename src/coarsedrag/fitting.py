@@ -19,7 +19,10 @@
   the paper's) and ``mean_ratio`` (mean of per-sample ratios, the authors' code).
 * **Reliability.** A bin is reliable when its samples fill at least ``min_count``
   independent filter volumes (:func:`effective_count`), not by its raw sample count:
-  neighbouring cells of one filter are the same filter box shifted by a cell.
+  neighbouring cells of one filter are the same filter box shifted by a cell; and when its
+  value is determined: a finite interval no wider than ``max_width`` times the value. A
+  force ratio whose model force sums to about zero (packed cells whose slip changes sign, a
+  parcel filter at one cell) has hundreds of samples and an interval across the axis.
 """
 
 from __future__ import annotations
@@ -281,6 +284,14 @@ def effective_count(keys: pd.DataFrame, count: np.ndarray, phi_mean: np.ndarray)
     return cells / w3
 
 
+def determined(ratio, lo, hi, max_width: float = 1.0) -> np.ndarray:
+    """Whether a bin's value is pinned down by its samples: a finite interval no wider than
+    ``max_width`` times |value|."""
+    r, lo, hi = (np.asarray(v, dtype=float) for v in (ratio, lo, hi))
+    with np.errstate(invalid="ignore"):
+        return np.isfinite(lo) & np.isfinite(hi) & (hi - lo <= max_width * np.abs(r))
+
+
 def correction_table(
     st: Stack,
     *,
@@ -289,10 +300,12 @@ def correction_table(
     min_count: int = 30,
     seed: int = 0,
     estimator: str = "force_ratio",
+    max_width: float = 1.0,
 ) -> tuple[pd.DataFrame, np.ndarray]:
     """Per-bin corrections with intervals; ``ratio`` is the ``estimator``'s value (the others
     are kept as columns for the sensitivity); ``reliable``: an effective count (independent
-    filter volumes, :func:`effective_count`) of at least ``min_count``. Also returns the
+    filter volumes, :func:`effective_count`) of at least ``min_count`` and a ``determined``
+    value (a finite interval no wider than ``max_width`` times |ratio|). Also returns the
     replicate ratios (rows x replicates), which the extrapolation and kappa reuse so that
     all intervals share the replicates."""
     if estimator not in ESTIMATORS:
@@ -312,7 +325,8 @@ def correction_table(
     out["phi_mean"] = full["phi_mean"]
     out["n_used"] = full["n_used"].astype(np.int64)
     out["n_effective"] = effective_count(st.keys, full["count"], full["phi_mean"])
-    out["reliable"] = out["n_effective"] >= min_count
+    out["determined"] = determined(out["ratio"], out["ratio_lo"], out["ratio_hi"], max_width)
+    out["reliable"] = (out["n_effective"] >= min_count) & out["determined"]
     out["tau_int"] = tau
     out["tau_measured"] = tau_measured(st)
     out["snapshots"] = st.n_snapshots

@@ -1,6 +1,6 @@
 """The paper's figures in one consistent style: PNG for the report, PDF for papers, and a CSV
-of exactly what each figure draws. Bins with too few samples are hollow grey, never solid;
-error bars are the analysis' 95 % intervals."""
+of exactly what each figure draws. Unreliable bins (too few samples, or a value its interval
+does not pin down) are hollow grey, never solid; error bars are the analysis' 95 % intervals."""
 
 from __future__ import annotations
 
@@ -129,7 +129,7 @@ def _finish_limits(fig, ax, title: str, rows: list, out_png: Path) -> pd.DataFra
 
 def _grey_handle(handles: list, labels: list) -> None:
     handles.append(plt.Line2D([], [], ls="", marker="o", mfc="none", color=GREY))
-    labels.append("too few samples")
+    labels.append("unreliable (too few samples, or undetermined)")
 
 
 def correction_vs_phi(

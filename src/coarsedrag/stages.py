@@ -340,7 +340,11 @@ def analyse(
         case = config.case_by_name(cfg, next(iter(tables)))
         st = fitting.stack(tables)
         corr, reps = fitting.correction_table(
-            st, n_boot=n_boot, min_count=ana["min_bin_count"], estimator=estimator
+            st,
+            n_boot=n_boot,
+            min_count=ana["min_bin_count"],
+            estimator=estimator,
+            max_width=ana["max_interval_width"],
         )
         variants = [(False, corr, reps)]
         if group in base_groups:

@@ -1,0 +1,142 @@
+"""Does a restart change the solver's cost per step? The same simulated interval of one case,
+run on this machine once in one leg and once in several (each a fresh solver start from the
+last written time), one after the other: the CPU and wall seconds per fluid step in windows
+of simulated time and in all. The long `clusters` record's CPU per step rose within each leg
+and fell back at each restart (bench/figures/clusters_steps_*.dat); this separates a
+leg-age effect from the physics (the same steps) and from the machine (the same machine).
+
+    .venv/bin/python bench/restart_cost.py run TEMPLATE WORKDIR [--steps 360] [--legs 1 3]
+    .venv/bin/python bench/restart_cost.py show RECORDS [--windows 6]
+
+``run``: TEMPLATE is a generated case (results/<scene>/cases/<case>, `snakemake cases`); the
+step is held fixed at the plan's (no adjustable step, so both runs take the same steps); each
+run's per-step record goes to WORKDIR/legs<N>_<leg>.dat (the runner's format) and is shown
+at the end. ``show`` prints the table from such records (committed:
+bench/figures/restart_cost/, bench/figures/restart_cost.txt).
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import shutil
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+def run(template: Path, work: Path, steps: int, legs: int) -> None:
+    """One run of ``steps`` fixed steps in ``legs`` legs, in WORKDIR/legs<legs>."""
+    from coarsedrag import runner
+    from coarsedrag.readers import openfoam
+
+    work.mkdir(parents=True, exist_ok=True)
+    rundir = work / f"legs{legs}"
+    if rundir.exists():
+        shutil.rmtree(rundir)
+    for old in work.glob(f"legs{legs}_*.dat"):
+        old.unlink()
+    with open(work / f"legs{legs}.log", "w") as log:
+        meta = runner.prepare(template, rundir, log)
+        dt = float(meta["dt"])  # type: ignore[arg-type]
+        control = rundir / "system" / "controlDict"
+        runner._set_entry(control, "writeControl", "timeStep")
+        runner._set_entry(control, "adjustTimeStep", "no")
+        per = steps // legs
+        runner._set_write_interval(control, per)
+        runner._run(["decomposePar"], rundir, log)
+        launcher = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2"]
+        for k in range(legs):
+            stop = (k + 1) * per * dt
+            runner._set_end_time(control, stop)
+            latest = openfoam.time_directories(rundir / "processor0")[-1][0]
+            t0 = time.monotonic()
+            runner._stream(
+                [*launcher, str(meta["application"]), "-parallel"],
+                rundir,
+                log,
+                stop,
+                sys.stderr,
+                steps=work / f"legs{legs}_{k}.dat",
+            )
+            print(
+                f"legs{legs} leg {k}: {latest:.6g} -> {stop:.6g} s in "
+                f"{time.monotonic() - t0:.0f} s wall",
+                file=sys.stderr,
+            )
+
+
+def per_step(files: list[Path]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Time, CPU-s, wall-s and Courant maximum of every step after each leg's first (whose
+    cost includes the start-up)."""
+    t, cpu, wall, co = [], [], [], []
+    for f in files:
+        a = np.loadtxt(f, ndmin=2)
+        t.append(a[1:, 0])
+        cpu.append(np.diff(a[:, 1]))
+        wall.append(np.diff(a[:, 2]))
+        co.append(a[1:, 4])
+    return tuple(np.concatenate(x) for x in (t, cpu, wall, co))  # type: ignore[return-value]
+
+
+def show(records: Path, windows: int) -> None:
+    runs = sorted({p.name.split("_")[0] for p in records.glob("legs*_*.dat")})
+    if not runs:
+        raise SystemExit(f"{records}: no legs<N>_<leg>.dat record")
+    print(f"# records in {records}; each leg's first step left out (start-up)")
+    end = None
+    totals = {}
+    for name in runs:
+        files = sorted(records.glob(f"{name}_*.dat"), key=lambda p: int(p.stem.split("_")[1]))
+        t, cpu, wall, co = per_step(files)
+        end = t.max() if end is None else max(end, t.max())
+        edges = np.linspace(0.0, end * (1 + 1e-9), windows + 1)
+        parts = []
+        for a, b in zip(edges[:-1], edges[1:], strict=True):
+            m = (t >= a) & (t < b)
+            parts.append(f"{1e3 * a:.1f}-{1e3 * b:.1f} ms: {cpu[m].mean():.3f}")
+        totals[name] = cpu.mean()
+        print(
+            f"{name} ({len(files)} leg(s), {len(t)} steps): CPU-s per step and rank "
+            f"{cpu.mean():.3f} (wall {wall.mean():.3f}), windows "
+            + ", ".join(parts)
+            + f"; window spread {np.std([float(p.split(': ')[1]) for p in parts]):.3f}; "
+            f"Courant max {co.min():.2f}-{co.max():.2f}"
+        )
+    if len(totals) > 1:
+        names = sorted(totals)
+        ref = totals[names[0]]
+        print(
+            "against "
+            + names[0]
+            + ": "
+            + ", ".join(f"{n} {totals[n] / ref:.3f}x" for n in names[1:])
+        )
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run")
+    r.add_argument("template", type=Path)
+    r.add_argument("work", type=Path)
+    r.add_argument("--steps", type=int, default=360)
+    r.add_argument("--legs", type=int, nargs="+", default=[1, 3])
+    s = sub.add_parser("show")
+    s.add_argument("records", type=Path)
+    s.add_argument("--windows", type=int, default=6)
+    args = ap.parse_args(argv)
+    if args.cmd == "run":
+        print(f"# {platform.node()} {platform.machine()}", file=sys.stderr)
+        for legs in args.legs:
+            run(args.template, args.work, args.steps, legs)
+        show(args.work, 6)
+    else:
+        show(args.records, args.windows)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,108 @@
+"""The bench scripts whose printouts the README quotes from committed files: each committed
+printout is what its script prints from the committed inputs, and each script's arithmetic is
+checked on inputs with a known answer."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from .conftest import bench_script
+
+ROOT = Path(__file__).resolve().parents[1]
+FIGURES = ROOT / "bench" / "figures"
+
+
+def _run(*args: str) -> str:
+    out = subprocess.run([sys.executable, *args], capture_output=True, text=True, cwd=ROOT,
+                         check=True)  # fmt: skip
+    return out.stdout
+
+
+@pytest.mark.parametrize(
+    ("script", "args", "printout"),
+    [
+        ("restart_cost.py", ["show", "bench/figures/restart_cost"], "restart_cost.txt"),
+        ("grid_dependence.py", [], "grid_dependence.txt"),
+    ],
+)
+def test_the_committed_printout_is_what_the_script_prints(script, args, printout):
+    if not (FIGURES / printout).is_file():
+        pytest.fail(f"bench/figures/{printout} is not committed")
+    assert _run(f"bench/{script}", *args) == (FIGURES / printout).read_text()
+
+
+def test_restart_cost_leaves_out_each_legs_first_step_and_counts_increments(tmp_path):
+    mod = bench_script("restart_cost")
+    head = "# Time  ExecutionTime [CPU-s]  ClockTime [s]  collision sub-cycles  Courant max\n"
+    # leg 0: start-up 10 s, then 1 s per step; leg 1: start-up 7 s, then 2 s per step
+    (tmp_path / "legs2_0.dat").write_text(head + "1 10 11 1 0.1\n2 11 12 1 0.2\n3 12 13 1 0.2\n")
+    (tmp_path / "legs2_1.dat").write_text(head + "4 7 7 1 0.3\n5 9 9 1 0.3\n6 11 11 1 0.4\n")
+    t, cpu, wall, co = mod.per_step([tmp_path / "legs2_0.dat", tmp_path / "legs2_1.dat"])
+    np.testing.assert_array_equal(t, [2, 3, 5, 6])
+    np.testing.assert_array_equal(cpu, [1, 1, 2, 2])
+    np.testing.assert_array_equal(wall, [1, 1, 2, 2])
+    (tmp_path / "legs1_0.dat").write_text(
+        head + "".join(f"{i} {i} {i} 1 0.2\n" for i in range(1, 8))
+    )
+    lines = subprocess.run(
+        [sys.executable, str(ROOT / "bench/restart_cost.py"), "show", str(tmp_path),
+         "--windows", "2"], capture_output=True, text=True, check=True,
+    ).stdout.splitlines()  # fmt: skip
+    assert "legs1 (1 leg(s), 6 steps): CPU-s per step and rank 1.000" in lines[1]
+    assert "legs2 (2 leg(s), 4 steps): CPU-s per step and rank 1.500" in lines[2]
+    assert lines[3] == "against legs1: legs2 1.500x"
+
+
+def test_grid_dependence_exponent_tells_a_grid_set_size_from_a_physical_one():
+    mod = bench_script("grid_dependence")
+    base = {"cell": 3.0, "across": 6.0, "along": 9.0}
+    grid_set = {"cell": 5.0, "across": 10.0, "along": 15.0}  # the same cells across
+    physical = {"cell": 5.0, "across": 6.0, "along": 9.0}  # the same d_p
+    assert mod.exponent(base, grid_set, "across") == pytest.approx(1.0)
+    assert mod.exponent(base, physical, "along") == pytest.approx(0.0, abs=1e-12)
+
+
+def test_redraw_changes_nothing_once_the_rule_is_applied(tmp_path):
+    """The committed tables already carry the reliability rule: redrawing them flags no bin
+    and leaves every table as it is."""
+    figures = tmp_path / "figures"
+    figures.mkdir()
+    for f in FIGURES.glob("clusters-2l_*"):
+        shutil.copy(f, figures / f.name)
+    before = {n: (figures / f"clusters-2l_{n}.csv").read_text()
+              for n in ("corrections", "closure_correction")}  # fmt: skip
+    out = _run("bench/redraw_figures.py", "clusters-2l", "--figures", str(figures))
+    assert "== clusters-2l: 0 bin(s) change their flag" in out
+    corr = pd.read_csv(figures / "clusters-2l_corrections.csv")
+    assert corr["determined"].dtype == bool and corr["reliable"].dtype == bool
+    for n, text in before.items():
+        assert (figures / f"clusters-2l_{n}.csv").read_text() == text
+
+
+def test_redraw_flags_an_undetermined_bin_and_refuses_one_the_limit_uses(tmp_path):
+    mod = bench_script("redraw_figures")
+    figures = tmp_path / "figures"
+    figures.mkdir()
+    for f in FIGURES.glob("clusters-2l_*"):
+        shutil.copy(f, figures / f.name)
+    corr = pd.read_csv(figures / "clusters-2l_corrections.csv")
+    ext = pd.read_csv(figures / "clusters-2l_extrapolation.csv")
+    used = ext[ext["reliable"].astype(bool)].iloc[0]
+    row = (
+        (corr["method"] == used["method"]) & (corr["form"] == used["form"])
+        & (corr["n_p"] == used["n_p"]) & (corr["phi_lo"] == used["phi_lo"])
+        & (corr["filter_dp"] == float(used["widths_dp"].split(",")[-1]))
+    )  # fmt: skip
+    assert row.sum() == 1
+    corr.loc[row, ["ratio_lo", "ratio_hi"]] = [-5.0, 5.0]  # an interval across the axis
+    corr.to_csv(figures / "clusters-2l_corrections.csv", index=False)
+    with pytest.raises(SystemExit, match="change the extrapolation"):
+        mod.redraw("clusters-2l", figures)
+    assert pd.read_csv(figures / "clusters-2l_corrections.csv")["reliable"][row].all()
