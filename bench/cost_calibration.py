@@ -97,6 +97,8 @@ def compare(figures: Path, scenes: list[str] | None = None) -> list[dict]:
         }
         | {f.name.split("_steps_")[0] for f in figures.glob("*_steps_*.dat")}
     )
+    # controls run from a scene with a bench overlay (grid, particle stress) are not scenes
+    scenes = [s for s in scenes if (config.ROOT / "config" / "scenes" / f"{s}.yaml").is_file()]
     rows = []
     for scene in scenes:
         cfg = config.validate(config.load(scene))

@@ -89,14 +89,22 @@ def describe(figures: Path, prefix: str) -> None:
         f"{100 * check['drift']:.1f} %), largest Courant {check['courant_max']:.2f}"
     )
     corr = pd.read_csv(figures / f"{prefix}_corrections.csv")
+    for line in correction_lines(corr, corr.filter_dp.isin([9.0, 15.0, 21.0]), baseline=True):
+        print(line)
+
+
+def correction_lines(corr: pd.DataFrame, widths: pd.Series, baseline: bool) -> list[str]:
+    """Per method (Eulerian, Lagrangian; model B, n_p = 1), the correction with its interval
+    in the phi_f bin holding <phi> = 0.1 at the ``widths`` rows, and the baselines."""
     sel = corr[
         (corr.form == "B")
         & (corr.n_p == 1)
         & (corr.phi_lo <= 0.1)
         & (corr.phi_hi > 0.1)
-        & corr.filter_dp.isin([9.0, 15.0, 21.0])
+        & widths
         & corr.method.isin(["eulerian", "lagrangian"])
     ]
+    lines = []
     for method, rows in sel.groupby("method"):
         parts = [
             f"{r.filter_dp:g} d_p {r.ratio:.3f} [{r.ratio_lo:.3f}, {r.ratio_hi:.3f}]"
@@ -104,11 +112,12 @@ def describe(figures: Path, prefix: str) -> None:
             for r in rows.itertuples()
         ]
         base = ", ".join(f"{r.baseline:.3f}" for r in rows.itertuples())
-        print(
+        lines.append(
             f"   {method} at phi_f {rows.phi_lo.iloc[0]:g}-{rows.phi_hi.iloc[0]:g}: "
             + "; ".join(parts)
-            + f" (baseline {base})"
+            + (f" (baseline {base})" if baseline else "")
         )
+    return lines
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -119,6 +128,7 @@ def main(argv: list[str] | None = None) -> int:
     prefixes = args.prefixes or ["clusters-dem"] + sorted(
         p.name.removesuffix(f"_{CASE}.json")
         for p in args.figures.glob(f"clusters-small*_{CASE}.json")
+        if not p.name.startswith("clusters-small-c")  # the grid controls: grid_dependence.py
         if (args.figures / p.name.replace(f"_{CASE}.json", "_corrections.csv")).is_file()
     )
     for prefix in prefixes:

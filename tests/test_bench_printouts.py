@@ -30,6 +30,8 @@ def _run(*args: str) -> str:
     [
         ("restart_cost.py", ["show", "bench/figures/restart_cost"], "restart_cost.txt"),
         ("grid_dependence.py", [], "grid_dependence.txt"),
+        # the grid controls' files sit beside these scripts' inputs: neither takes them up
+        ("psolid_controls.py", [], "psolid_controls.txt"),
     ],
 )
 def test_the_committed_printout_is_what_the_script_prints(script, args, printout):
