@@ -1,9 +1,10 @@
 """Re-evaluate a committed scene's correction table under the current reliability rule and
 redraw its figures and closure table from the committed analysis tables (no snapshot, no
 solver). The rule added on 2026-12-21 (`fitting.determined`): a bin is reliable only when its
-value is determined, a finite interval no wider than `analysis.max_interval_width` times the
-value, besides enough independent filter volumes. Before it, one-cell bins whose model force
-summed to about zero (packed cells, parcel filters) were drawn with intervals across the axis.
+value is determined, an interval no wider than `analysis.max_interval_width` times the value
+(a bin without an interval is left to its count), besides enough independent filter
+volumes. Before it, one-cell bins whose model force summed to about zero (packed cells, parcel
+filters) were drawn with intervals across the axis.
 
     .venv/bin/python bench/redraw_figures.py SCENE [SCENE ...] [--figures bench/figures]
 
@@ -32,9 +33,14 @@ FIGURES = ("eulerian", "lagrangian", "parcel", "limit", "width")
 
 
 def scene_config(scene: str) -> dict:
-    """The scene's configuration; a tradeoff or control copy (`<scene>-<suffix>`) is not
-    redrawn here."""
-    return config.validate(config.load(scene))
+    """The scene's configuration, or a grid control's (`<scene>-c<cell>`, its bench overlay:
+    grid_dependence.py); other control copies are not redrawn here."""
+    if (config.ROOT / "config" / "scenes" / f"{scene}.yaml").is_file():
+        return config.validate(config.load(scene))
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import grid_dependence
+
+    return grid_dependence.scene_config(scene)
 
 
 def rerate(corr: pd.DataFrame, cfg: dict) -> pd.DataFrame:
@@ -106,7 +112,8 @@ def redraw(scene: str, figures: Path) -> None:
             closure.build(analysis, figures / f"{scene}_summary.json", cdir, cfg)
             shutil.copy(cdir / "correction.csv", closure_csv)
     new.to_csv(corr_path, index=False)
-    print(f"   rewrote {corr_path.name}, {len(drawn)} figure(s) and the closure table")
+    also = " and the closure table" if closure_csv.is_file() else ""
+    print(f"   rewrote {corr_path.name}, {len(drawn)} figure(s){also}")
 
 
 def main(argv: list[str] | None = None) -> int:

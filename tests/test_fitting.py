@@ -173,10 +173,11 @@ def test_the_analysis_divides_by_the_baseline_and_carries_its_uncertainty(tmp_pa
     assert json.loads((tmp_path / "summary.json").read_text())["baseline"]["values"]
 
 
-def test_determined_needs_a_finite_interval_no_wider_than_the_value():
+def test_determined_needs_an_interval_no_wider_than_the_value():
+    """A bin without an interval (too few independent snapshots) is left to its count."""
     got = fitting.determined([1.0, 1.0, -2.0, 1.0, np.nan], [0.6, 0.4, -2.9, np.nan, 0.0],
                              [1.5, 1.5, -1.1, 1.2, 1.0], max_width=1.0)  # fmt: skip
-    assert got.tolist() == [True, False, True, False, False]
+    assert got.tolist() == [True, False, True, True, False]
 
 
 def test_a_bin_whose_model_force_sums_to_about_zero_is_not_reliable():

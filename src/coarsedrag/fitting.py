@@ -20,7 +20,8 @@
 * **Reliability.** A bin is reliable when its samples fill at least ``min_count``
   independent filter volumes (:func:`effective_count`), not by its raw sample count:
   neighbouring cells of one filter are the same filter box shifted by a cell; and when its
-  value is determined: a finite interval no wider than ``max_width`` times the value. A
+  value is determined: an interval no wider than ``max_width`` times the value (a bin with
+  no interval, too few independent snapshots for one, is judged by its count alone). A
   force ratio whose model force sums to about zero (packed cells whose slip changes sign, a
   parcel filter at one cell) has hundreds of samples and an interval across the axis.
 """
@@ -285,11 +286,14 @@ def effective_count(keys: pd.DataFrame, count: np.ndarray, phi_mean: np.ndarray)
 
 
 def determined(ratio, lo, hi, max_width: float = 1.0) -> np.ndarray:
-    """Whether a bin's value is pinned down by its samples: a finite interval no wider than
-    ``max_width`` times |value|."""
+    """Whether a bin's value is pinned down by its samples: an interval no wider than
+    ``max_width`` times |value|. A bin without an interval (too few independent snapshots
+    for one: :class:`Interval`) is not judged by this (True): its count alone decides, and
+    its figures draw it without a bar."""
     r, lo, hi = (np.asarray(v, dtype=float) for v in (ratio, lo, hi))
+    none = ~(np.isfinite(lo) & np.isfinite(hi))
     with np.errstate(invalid="ignore"):
-        return np.isfinite(lo) & np.isfinite(hi) & (hi - lo <= max_width * np.abs(r))
+        return none | (hi - lo <= max_width * np.abs(r))
 
 
 def correction_table(
@@ -305,7 +309,7 @@ def correction_table(
     """Per-bin corrections with intervals; ``ratio`` is the ``estimator``'s value (the others
     are kept as columns for the sensitivity); ``reliable``: an effective count (independent
     filter volumes, :func:`effective_count`) of at least ``min_count`` and a ``determined``
-    value (a finite interval no wider than ``max_width`` times |ratio|). Also returns the
+    value (an interval no wider than ``max_width`` times |ratio|). Also returns the
     replicate ratios (rows x replicates), which the extrapolation and kappa reuse so that
     all intervals share the replicates."""
     if estimator not in ESTIMATORS:
