@@ -23,7 +23,7 @@
   value is determined: an interval no wider than ``max_width`` times the value (a bin with
   no interval, too few independent snapshots for one, is judged by its count alone). A
   force ratio whose model force sums to about zero (packed cells whose slip changes sign, a
-  parcel filter at one cell) has hundreds of samples and an interval across the axis.
+  parcel filter at one cell) has a hundred samples or more and an interval across the axis.
 """
 
 from __future__ import annotations
