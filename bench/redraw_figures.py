@@ -80,7 +80,12 @@ def redraw(scene: str, figures: Path) -> None:
     corr = pd.read_csv(corr_path)
     new = rerate(corr, cfg)
     changed = new[new["reliable"] != corr["reliable"].astype(bool)]
-    print(f"== {scene}: {len(changed)} bin(s) change their flag")
+    flagged = new[(new["n_effective"] >= cfg["analysis"]["min_bin_count"]) & ~new["determined"]]
+    by_width = flagged.groupby("filter_cells").size().to_dict()
+    print(
+        f"== {scene}: {len(changed)} bin(s) change their flag; {len(flagged)} with enough filter "
+        f"volumes are undetermined, by filter cells {by_width}"
+    )
     for r in changed.itertuples():
         print(
             f"   {r.method} {r.form} n_p={r.n_p} {r.filter_dp:g} d_p, phi_f {r.phi_lo:g}-"

@@ -81,7 +81,7 @@ def test_redraw_changes_nothing_once_the_rule_is_applied(tmp_path):
     before = {n: (figures / f"clusters-2l_{n}.csv").read_text()
               for n in ("corrections", "closure_correction")}  # fmt: skip
     out = _run("bench/redraw_figures.py", "clusters-2l", "--figures", str(figures))
-    assert "== clusters-2l: 0 bin(s) change their flag" in out
+    assert "== clusters-2l: 0 bin(s) change their flag; 6 with enough filter volumes" in out
     corr = pd.read_csv(figures / "clusters-2l_corrections.csv")
     assert corr["determined"].dtype == bool and corr["reliable"].dtype == bool
     for n, text in before.items():
