@@ -6,18 +6,24 @@ and fell back at most restarts (bench/figures/clusters_steps_*.dat); this separa
 leg-age effect from the physics (the same steps) and from the machine (the same machine).
 
     .venv/bin/python bench/restart_cost.py run TEMPLATE WORKDIR [--steps 360] [--legs 1 3]
+    .venv/bin/python bench/restart_cost.py run RUNDIR WORKDIR --from-time T [--steps 660]
     .venv/bin/python bench/restart_cost.py show RECORDS [--windows 6]
 
 ``run``: TEMPLATE is a generated case (results/<scene>/cases/<case>, `snakemake cases`); the
 step is held fixed at the plan's (no adjustable step, so both runs take the same steps); each
 run's per-step record goes to WORKDIR/legs<N>_<leg>.dat (the runner's format) and is shown
-at the end. ``show`` prints the table from such records (committed:
+at the end. With ``--from-time T``, TEMPLATE is instead a decomposed run directory
+(results/<scene>/runs/<case>) and both runs start from its written time T (a clustered state:
+a homogeneous start cannot show an effect that builds up over a thousand steps); the start's
+step index must be a multiple of steps/legs, so that every leg ends on a write.
+``show`` prints the table from such records (committed:
 bench/figures/restart_cost/, bench/figures/restart_cost.txt).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import platform
 import shutil
 import sys
@@ -27,42 +33,89 @@ from pathlib import Path
 import numpy as np
 
 
-def run(template: Path, work: Path, steps: int, legs: int) -> None:
-    """One run of ``steps`` fixed steps in ``legs`` legs, in WORKDIR/legs<legs>."""
+def copy_from(run: Path, start: str, rundir: Path, ranks: int) -> None:
+    """``run``'s set-up and its written time ``start`` only (its processor directories on
+    2 ranks, its reconstructed case on 1), without its per-step records."""
+    where = run / "processor0" if ranks > 1 else run
+    if not (where / start / "lagrangian").is_dir():
+        raise SystemExit(f"{where}/{start}: no such written time with a cloud")
+
+    def skip(folder: str, names: list[str]) -> list[str]:
+        out = []
+        for n in names:
+            if ranks == 1 and n.startswith("processor"):
+                out.append(n)
+                continue
+            try:
+                float(n)
+            except ValueError:
+                if n in ("postProcessing", "incomplete"):
+                    out.append(n)
+                continue
+            if n != start:
+                out.append(n)
+        return out
+
+    shutil.copytree(run, rundir, ignore=skip)
+
+
+def run(
+    template: Path, work: Path, steps: int, legs: int, start: str | None = None, ranks: int = 2
+) -> None:
+    """One run of ``steps`` fixed steps in ``legs`` legs on ``ranks`` (1 or 2) MPI ranks, in
+    WORKDIR/legs<legs> (WORKDIR/legs<legs>r1 on one rank): from the template's beginning, or
+    (``start``) from that written time of a decomposed run."""
     from coarsedrag import runner
     from coarsedrag.readers import openfoam
 
     work.mkdir(parents=True, exist_ok=True)
-    rundir = work / f"legs{legs}"
+    name = f"legs{legs}" + ("r1" if ranks == 1 else "")
+    rundir = work / name
     if rundir.exists():
         shutil.rmtree(rundir)
-    for old in work.glob(f"legs{legs}_*.dat"):
+    for old in work.glob(f"{name}_*.dat"):
         old.unlink()
-    with open(work / f"legs{legs}.log", "w") as log:
-        meta = runner.prepare(template, rundir, log)
+    per = steps // legs
+    with open(work / f"{name}.log", "w") as log:
+        if start is None:
+            meta = runner.prepare(template, rundir, log)
+        else:
+            copy_from(template, start, rundir, ranks)
+            meta = json.loads((rundir / "coarsedrag.json").read_text())
         dt = float(meta["dt"])  # type: ignore[arg-type]
+        t_start = 0.0 if start is None else float(start)
+        first = round(t_start / dt)
+        if first % per or abs(first * dt - t_start) > 1e-6 * dt * max(first, 1):
+            raise SystemExit(
+                f"{template}: the start {start} is step {t_start / dt:.3f}, not a multiple of "
+                f"{per} steps per leg: choose --steps so that every leg ends on a write"
+            )
         control = rundir / "system" / "controlDict"
         runner._set_entry(control, "writeControl", "timeStep")
         runner._set_entry(control, "adjustTimeStep", "no")
-        per = steps // legs
+        runner._set_entry(control, "startFrom", "latestTime")
         runner._set_write_interval(control, per)
-        runner._run(["decomposePar"], rundir, log)
+        if start is None and ranks > 1:
+            runner._run(["decomposePar"], rundir, log)
         launcher = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2"]
+        command = [*launcher, str(meta["application"]), "-parallel"]
+        if ranks == 1:
+            command = [str(meta["application"])]
         for k in range(legs):
-            stop = (k + 1) * per * dt
+            stop = (first + (k + 1) * per) * dt
             runner._set_end_time(control, stop)
-            latest = openfoam.time_directories(rundir / "processor0")[-1][0]
+            latest = openfoam.time_directories(rundir / ("processor0" if ranks > 1 else ""))[-1][0]
             t0 = time.monotonic()
             runner._stream(
-                [*launcher, str(meta["application"]), "-parallel"],
+                command,
                 rundir,
                 log,
                 stop,
                 sys.stderr,
-                steps=work / f"legs{legs}_{k}.dat",
+                steps=work / f"{name}_{k}.dat",
             )
             print(
-                f"legs{legs} leg {k}: {latest:.6g} -> {stop:.6g} s in "
+                f"{name} leg {k}: {latest:.6g} -> {stop:.6g} s in "
                 f"{time.monotonic() - t0:.0f} s wall",
                 file=sys.stderr,
             )
@@ -88,16 +141,26 @@ def show(records: Path, windows: int) -> None:
     print(f"# records in {records}; each leg's first step left out (start-up)")
     end = None
     totals = {}
+    first = np.loadtxt(sorted(records.glob(f"{runs[0]}_*.dat"))[0], ndmin=2)
+    step = first[1, 0] - first[0, 0]
+    begin = (round(first[0, 0] / step) - 1) * step  # the time the runs start from
     for name in runs:
         files = sorted(records.glob(f"{name}_*.dat"), key=lambda p: int(p.stem.split("_")[1]))
         t, cpu, wall, co = per_step(files)
         end = t.max() if end is None else max(end, t.max())
-        edges = np.linspace(0.0, end * (1 + 1e-9), windows + 1)
+        edges = np.linspace(begin, end * (1 + 1e-9), windows + 1)
         parts = []
         for a, b in zip(edges[:-1], edges[1:], strict=True):
             m = (t >= a) & (t < b)
             parts.append(f"{1e3 * a:.1f}-{1e3 * b:.1f} ms: {cpu[m].mean():.3f}")
         totals[name] = cpu.mean()
+        within, starts = [], []
+        for f in files:
+            a = np.loadtxt(f, ndmin=2)
+            c = np.diff(a[:, 1])
+            n = max(len(c) // 5, 1)
+            within.append(f"{np.median(c[:n]):.3f} -> {np.median(c[-n:]):.3f}")
+            starts.append(f"{a[0, 1]:.2f}")
         print(
             f"{name} ({len(files)} leg(s), {len(t)} steps): CPU-s per step and rank "
             f"{cpu.mean():.3f} (wall {wall.mean():.3f}), windows "
@@ -105,6 +168,18 @@ def show(records: Path, windows: int) -> None:
             + f"; window spread {np.std([float(p.split(': ')[1]) for p in parts]):.3f}; "
             f"Courant max {co.min():.2f}-{co.max():.2f}"
         )
+        print(
+            f"  {name} within each leg (median CPU-s per step of its first -> last fifth): "
+            + ", ".join(within)
+            + "; each leg's first step, start-up included: "
+            + ", ".join(starts)
+            + " CPU-s"
+        )
+    print(
+        "core-s per step (CPU-s per step and rank x ranks; a name ending r1 ran on 1 rank, "
+        "the others on 2): "
+        + ", ".join(f"{n} {totals[n] * (1 if n.endswith('r1') else 2):.3f}" for n in totals)
+    )
     if len(totals) > 1:
         names = sorted(totals)
         ref = totals[names[0]]
@@ -124,6 +199,8 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("work", type=Path)
     r.add_argument("--steps", type=int, default=360)
     r.add_argument("--legs", type=int, nargs="+", default=[1, 3])
+    r.add_argument("--from-time", dest="start", help="start from this written time of RUNDIR")
+    r.add_argument("--ranks", type=int, choices=(1, 2), default=2)
     s = sub.add_parser("show")
     s.add_argument("records", type=Path)
     s.add_argument("--windows", type=int, default=6)
@@ -131,7 +208,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.cmd == "run":
         print(f"# {platform.node()} {platform.machine()}", file=sys.stderr)
         for legs in args.legs:
-            run(args.template, args.work, args.steps, legs)
+            run(args.template, args.work, args.steps, legs, args.start, args.ranks)
         show(args.work, 6)
     else:
         show(args.records, args.windows)

@@ -29,6 +29,11 @@ def _run(*args: str) -> str:
     ("script", "args", "printout"),
     [
         ("restart_cost.py", ["show", "bench/figures/restart_cost"], "restart_cost.txt"),
+        (
+            "restart_cost.py",
+            ["show", "bench/figures/restart_cost_clustered"],
+            "restart_cost_clustered.txt",
+        ),
         ("grid_dependence.py", [], "grid_dependence.txt"),
         # the grid controls' files sit beside these scripts' inputs: neither takes them up
         ("psolid_controls.py", [], "psolid_controls.txt"),
@@ -58,8 +63,32 @@ def test_restart_cost_leaves_out_each_legs_first_step_and_counts_increments(tmp_
          "--windows", "2"], capture_output=True, text=True, check=True,
     ).stdout.splitlines()  # fmt: skip
     assert "legs1 (1 leg(s), 6 steps): CPU-s per step and rank 1.000" in lines[1]
-    assert "legs2 (2 leg(s), 4 steps): CPU-s per step and rank 1.500" in lines[2]
-    assert lines[3] == "against legs1: legs2 1.500x"
+    assert "legs2 (2 leg(s), 4 steps): CPU-s per step and rank 1.500" in lines[3]
+    assert "fifth): 1.000 -> 1.000, 2.000 -> 2.000; each leg's first step, start-up " in lines[4]
+    assert lines[4].endswith("included: 10.00, 7.00 CPU-s")
+    assert lines[5].endswith("the others on 2): legs1 2.000, legs2 3.000")
+    assert lines[6] == "against legs1: legs2 1.500x"
+
+
+def test_restart_cost_copies_only_the_start_time_of_a_run(tmp_path):
+    """--from-time: the run's set-up and that one written time (processor directories on
+    2 ranks, the reconstructed case on 1), never its per-step records."""
+    mod = bench_script("restart_cost")
+    run = tmp_path / "run"
+    for where in ("", "processor0/", "processor1/"):
+        for t in ("0", "0.1", "0.2"):
+            (run / f"{where}{t}/lagrangian").mkdir(parents=True)
+        (run / f"{where}constant").mkdir(parents=True)
+    (run / "system").mkdir()
+    (run / "postProcessing/steps").mkdir(parents=True)
+    mod.copy_from(run, "0.1", tmp_path / "two", 2)
+    assert sorted(p.name for p in (tmp_path / "two/processor0").iterdir()) == ["0.1", "constant"]
+    assert not (tmp_path / "two/postProcessing").exists()
+    assert not (tmp_path / "two/0.2").exists()
+    mod.copy_from(run, "0.2", tmp_path / "one", 1)
+    assert not (tmp_path / "one/processor0").exists() and (tmp_path / "one/0.2").is_dir()
+    with pytest.raises(SystemExit, match="no such written time"):
+        mod.copy_from(run, "0.3", tmp_path / "none", 2)
 
 
 def test_grid_dependence_exponent_tells_a_grid_set_size_from_a_physical_one():

@@ -267,6 +267,51 @@ def test_legs_of_the_adjustable_step_start_on_their_write_grid():
     assert runner._stops(12, 10, 12, [3, 6, 9], (3, 2)) == []
 
 
+def test_restarts_for_the_cost_fall_on_every_kth_write_of_a_leg():
+    """solver.restart_every: a restart at every k-th write inside the legs that write on the
+    snapshot grid (interval 2 here) and start on it; a leg ending on a baseline time (3, 6, 9)
+    is not split, and the legs' own ends stay. k = 0: unchanged."""
+    assert runner._restarts(0, [9, 10, 30], 2, 3, [3, 6, 9]) == (
+        [9, 10, 16, 22, 28, 30],
+        {16, 22, 28},
+    )
+    assert runner._restarts(9, [10, 30], 2, 1, [3, 6, 9])[0] == [10, *range(12, 31, 2)]
+    assert runner._restarts(0, [9, 10, 30], 2, 0, [3, 6, 9]) == ([9, 10, 30], set())
+    assert runner._restarts(11, [16], 2, 2)[0] == [14, 16]  # a start off the grid: 10 + 4
+    assert runner._restarts(16, [16.5], 2, 1)[0] == [16.5]  # shorter than one interval
+
+
+@needs_openfoam
+@pytest.mark.solver
+def test_restarts_for_the_cost_write_every_planned_time_and_leave_the_drive(tmp_path):
+    """A run on two ranks restarted at every write (solver.restart_every = one write
+    interval): every planned time is written once, the solver starts once per write, and
+    the drive is measured only where the run stops anyway (the warm-up's end), never at a
+    restart made for the cost."""
+    from coarsedrag.readers import openfoam
+
+    from .conftest import smoke_template
+
+    schedule = {"warmup_tau": 0.03, "snapshot_every_tau": 0.01, "snapshots": 3}
+    schedule |= {"baseline_snapshots": 0}
+    _, case, p, tmpl = smoke_template(
+        tmp_path / "tmpl", tasks=2, schedule=schedule, solver={"restart_every": 1}
+    )
+    run, log = tmp_path / "run", tmp_path / "log.txt"
+    done = runner.run_case(tmpl, run, log, tasks=2)
+    warm = p.warmup_intervals * p.steps_per_snapshot * p.dt
+    wanted = sorted({*(k * p.steps_per_snapshot * p.dt for k in range(1, p.warmup_intervals)),
+                     warm, *p.snapshot_times})  # fmt: skip
+    written = [t for t in done["written"] if t > 0]
+    np.testing.assert_allclose(written, wanted, rtol=1e-9)
+    text = log.read_text()
+    assert len(re.findall(r"(?m)^\$ .*DPMFoam -parallel$", text)) == len(wanted) > 4
+    measured = [float(t) for t in re.findall(r"(?m)^drive at t = (\S+) s", text)]
+    assert measured == [pytest.approx(warm, rel=1e-5)], measured
+    snap = openfoam.read_snapshot(run, p.snapshot_times[-1])
+    assert snap.n_particles == case.n_particles and np.isfinite(snap.u_g).all()
+
+
 @needs_openfoam
 @pytest.mark.solver
 def test_the_adjustable_step_writes_every_planned_time_exactly(tmp_path):

@@ -23,6 +23,7 @@ schedule:
 backend: mppic
 solver:
   tasks: 2
+  restart_every: 200  # MP-PIC on 2 ranks: fresh legs cost less per step (bench/restart_cost.py)
   cfl: 0.15
   mppic: {p_solid: 0.1}
 analysis:

@@ -167,6 +167,10 @@ def drop_incomplete_times(rundir: Path, log: TextIO, fields: Sequence[str] = FIE
 # differs from its template only in these resumes under the new schedule (``_reschedule``)
 SCHEDULE_KEYS = frozenset({"snapshot_times", "snapshot_steps", "warmup_end", "plan"})
 
+# how the runner runs a case, not what it computes: a run directory made under another value
+# resumes under the template's
+RUNNER_KEYS = frozenset({"restart_every"})
+
 
 # written by the runner (end time, write interval) or only the initial condition
 RUNNER_OWNED = frozenset({"system/controlDict", "constant/kinematicCloudPositions"})
@@ -233,7 +237,9 @@ def prepare(template: Path, rundir: Path, log: TextIO, mesh: bool = True) -> dic
         old = json.loads((rundir / "coarsedrag.json").read_text())
         # a key one side lacks counts as null: a setting added later with a null default
         # (solver.max_courant) does not make an older run directory a different set-up
-        differ = sorted(k for k in old.keys() | meta.keys() if old.get(k) != meta.get(k))
+        differ = sorted(
+            k for k in old.keys() | meta.keys() - RUNNER_KEYS if old.get(k) != meta.get(k)
+        )
         # the physics a run uses lives in its dictionaries too (collision steps, particle
         # stress, decomposition): any of the template's that differs is a different set-up
         differ += setup_files_differ(template, rundir) if mesh else []
@@ -544,11 +550,6 @@ def _time_dirs_at(rundir: Path, t: float, dt: float) -> list[Path]:
     return found
 
 
-def _on_grid(t: float, interval: float) -> bool:
-    """Whether ``t`` is a whole number of ``interval`` (to round-off)."""
-    return abs(t / interval - round(t / interval)) < 1e-6
-
-
 def _stops(
     latest: float,
     warm: float,
@@ -593,6 +594,37 @@ def _stops(
         aligned.append(stop)
         cur = stop
     return aligned
+
+
+def _restarts(
+    latest: float,
+    stops: Sequence[float],
+    interval: float,
+    every: int,
+    baseline: Sequence[float] = (),
+) -> tuple[list[float], set[float]]:
+    """``stops`` with a restart at every ``every``-th write (``interval``: the snapshot write
+    interval in seconds) inside each leg that writes on that grid and starts on it (a leg
+    ending on a baseline time writes more often, and an adjustable-step leg that starts off
+    the grid writes only at its end: neither is split); and the restarts added. A restart
+    costs a start-up (a few seconds), and MPPICFoam's cost per step rises within a leg on two
+    ranks and falls back at a restart (bench/restart_cost.py)."""
+    if every <= 0 or interval <= 0:
+        return list(stops), set()
+    out: list[float] = []
+    added: set[float] = set()
+    cur = latest
+    for stop in stops:
+        on_baseline = any(abs(stop - t) <= 1e-6 * interval for t in baseline)
+        if not on_baseline:
+            t = (math.floor(cur / interval + 1e-6) + every) * interval
+            while t < stop - 1e-6 * interval:
+                out.append(t)
+                added.add(t)
+                t += every * interval
+        out.append(stop)
+        cur = stop
+    return out, added
 
 
 def _on_grid(t: float, interval: float) -> bool:
@@ -651,12 +683,22 @@ def run_case(
         legs = _stops(
             since[0], warm if correct else 0.0, end_time, baseline, grids if adjustable else None
         )
+        added: set[float] = set()
+        if not cfdem:
+            per = int(meta["steps_per_snapshot"])  # type: ignore[call-overload]
+            restart = int(meta.get("restart_every", 0))  # type: ignore[call-overload]
+            # whole write intervals, at least one, so that every leg ends on a write
+            every = max(restart // per, 1) if restart > 0 else 0
+            legs, added = _restarts(since[0], legs, per * dt, every, baseline)
         for stop in legs:
             # the time the solver restarts from: a decomposed run's own, else the case's
             procs = rundir / "processor0"
             where = procs if tasks > 1 and not cfdem and procs.is_dir() else foam
             latest = openfoam.time_directories(where)[-1][0]
-            if correct and latest > base_end + 0.5 * dt:
+            # a restart only for the cost (restart_every) leaves the drive alone: it is
+            # corrected where the run must stop anyway (a chunk, the warm-up's end)
+            only_cost = any(abs(latest - t) <= 0.5 * dt for t in added)
+            if correct and latest > base_end + 0.5 * dt and not only_cost:
                 correct_drive(rundir, latest, log)
             control = foam / "system" / "controlDict"
             _set_end_time(control, stop)

@@ -465,6 +465,9 @@ def write_case(
         "drive_correction": bool(cfg["solver"]["drive_correction"]),
         # null: the fixed step dt; else OpenFOAM adjusts the step (at most dt) to this Courant
         "max_courant": cfg["solver"].get("max_courant"),
+        # the runner restarts the solver from its last write after about this many steps
+        # (0: only where it must); how it runs, not what it computes (runner.RUNNER_KEYS)
+        "restart_every": int(cfg["solver"].get("restart_every", 0)),
     }
     (d / "coarsedrag.json").write_text(json.dumps(meta, indent=2))
     return d
