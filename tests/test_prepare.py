@@ -38,6 +38,18 @@ def test_a_setting_added_later_with_a_null_default_does_not_block_a_resume(tmp_p
         runner.prepare(template, rundir, io.StringIO(), mesh=False)
 
 
+def test_how_the_runner_restarts_is_not_the_set_up(tmp_path):
+    """solver.restart_every changes how the runner runs the case, not what it computes: a run
+    directory made under another value resumes under the template's."""
+    template, rundir = tmp_path / "template", tmp_path / "run"
+    template.mkdir()
+    (rundir / "CFD").mkdir(parents=True)
+    meta = {"case": "d75_phi0.100", "dt": 1e-4, "restart_every": 0}
+    (rundir / "coarsedrag.json").write_text(json.dumps(meta))
+    (template / "coarsedrag.json").write_text(json.dumps({**meta, "restart_every": 200}))
+    assert runner.prepare(template, rundir, io.StringIO(), mesh=False)["restart_every"] == 200
+
+
 def test_a_longer_schedule_resumes_the_run_and_one_it_passed_is_refused(tmp_path):
     """More snapshots (a longer warm-up) than the run was started with: the run directory
     resumes under the new schedule (its old metadata kept beside); snapshots the run passed

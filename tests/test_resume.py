@@ -314,6 +314,31 @@ def test_restarts_for_the_cost_write_every_planned_time_and_leave_the_drive(tmp_
 
 @needs_openfoam
 @pytest.mark.solver
+def test_a_decomposed_run_ahead_of_its_reconstruction_is_reconstructed_not_rerun(tmp_path):
+    """A kill between the solver's last write and reconstructPar leaves the processor
+    directories ahead of the case: the runner resumes from the processors' time, so a run
+    already at its end only reconstructs (no solver start), and the time is there again."""
+    import shutil
+
+    from .conftest import smoke_template
+
+    schedule = {"warmup_tau": 0.02, "snapshot_every_tau": 0.01, "snapshots": 2}
+    schedule |= {"baseline_snapshots": 0}
+    _, _, p, tmpl = smoke_template(tmp_path / "tmpl", tasks=2, schedule=schedule)
+    run, log = tmp_path / "run", tmp_path / "log.txt"
+    first = runner.run_case(tmpl, run, log, tasks=2)
+    last = max(run.glob("[0-9]*"), key=lambda d: float(d.name))
+    assert float(last.name) == pytest.approx(p.snapshot_times[-1])
+    shutil.rmtree(last)  # as if killed before reconstructPar
+    starts = len(re.findall(r"(?m)^\$ .*DPMFoam -parallel$", log.read_text()))
+    again = runner.run_case(tmpl, run, log, tasks=2)
+    assert len(re.findall(r"(?m)^\$ .*DPMFoam -parallel$", log.read_text())) == starts
+    assert again["written"] == first["written"] and again["complete"]
+    assert (run / last.name / "lagrangian").is_dir()
+
+
+@needs_openfoam
+@pytest.mark.solver
 def test_the_adjustable_step_writes_every_planned_time_exactly(tmp_path):
     """solver.max_courant: OpenFOAM adjusts the step (never above the plan's) to hold the
     Courant number at the limit, and every planned time -- a chunk end inside the baseline,

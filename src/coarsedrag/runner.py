@@ -238,7 +238,7 @@ def prepare(template: Path, rundir: Path, log: TextIO, mesh: bool = True) -> dic
         # a key one side lacks counts as null: a setting added later with a null default
         # (solver.max_courant) does not make an older run directory a different set-up
         differ = sorted(
-            k for k in old.keys() | meta.keys() - RUNNER_KEYS if old.get(k) != meta.get(k)
+            k for k in (old.keys() | meta.keys()) - RUNNER_KEYS if old.get(k) != meta.get(k)
         )
         # the physics a run uses lives in its dictionaries too (collision steps, particle
         # stress, decomposition): any of the template's that differs is a different set-up
@@ -605,8 +605,9 @@ def _restarts(
 ) -> tuple[list[float], set[float]]:
     """``stops`` with a restart at every ``every``-th write (``interval``: the snapshot write
     interval in seconds) inside each leg that writes on that grid and starts on it (a leg
-    ending on a baseline time writes more often, and an adjustable-step leg that starts off
-    the grid writes only at its end: neither is split); and the restarts added. A restart
+    ending on a baseline time writes more often: it is not split; an adjustable-step leg
+    that starts off the grid is shorter than one interval, see ``_stops``); and the restarts
+    added. A restart
     costs a start-up (a few seconds), and MPPICFoam's cost per step rises within a leg on two
     ranks and falls back at a restart (bench/restart_cost.py)."""
     if every <= 0 or interval <= 0:
@@ -664,7 +665,14 @@ def run_case(
         app = str(meta["application"])
         full_end = float(meta["snapshot_times"][-1])  # type: ignore[index]
         end_time = full_end if until is None else min(float(until), full_end)
-        since = (openfoam.time_directories(foam)[-1][0], time.monotonic())
+        # where the solver restarts from: a decomposed run's own times (they may be ahead of
+        # the reconstruction, after a kill between the two), else the case's
+        procs = rundir / "processor0"
+
+        def where() -> Path:
+            return procs if tasks > 1 and not cfdem and procs.is_dir() else foam
+
+        since = (openfoam.time_directories(where())[-1][0], time.monotonic())
         correct = not cfdem and bool(meta.get("drive_correction", False))
         warm = float(meta.get("warmup_end", 0.0))  # type: ignore[arg-type]
         baseline = [float(t) for t in meta.get("baseline_times", [])]  # type: ignore[union-attr]
@@ -691,10 +699,9 @@ def run_case(
             every = max(restart // per, 1) if restart > 0 else 0
             legs, added = _restarts(since[0], legs, per * dt, every, baseline)
         for stop in legs:
-            # the time the solver restarts from: a decomposed run's own, else the case's
-            procs = rundir / "processor0"
-            where = procs if tasks > 1 and not cfdem and procs.is_dir() else foam
-            latest = openfoam.time_directories(where)[-1][0]
+            latest = openfoam.time_directories(where())[-1][0]
+            if stop <= latest + 0.5 * dt:  # already there (a run killed after its write)
+                continue
             # a restart only for the cost (restart_every) leaves the drive alone: it is
             # corrected where the run must stop anyway (a chunk, the warm-up's end)
             only_cost = any(abs(latest - t) <= 0.5 * dt for t in added)
@@ -707,8 +714,7 @@ def run_case(
                 # onto it, see _stops) one write at its end
                 grid = _write_grid(stop, baseline, grids)
                 on = _on_grid(latest, grid) and _on_grid(stop, grid)
-                every = grid if on else stop - latest
-                _set_entry(control, "writeInterval", repr(every))
+                _set_entry(control, "writeInterval", repr(grid if on else stop - latest))
             elif baseline:  # a leg ending on a baseline time writes every baseline_every steps
                 early = any(abs(stop - t) <= 0.5 * dt for t in baseline)
                 _set_write_interval(
@@ -733,6 +739,10 @@ def run_case(
                 co = _stream([app], rundir, log, end_time, progress, series, since,
                              steps=_steps_file(rundir, latest))  # fmt: skip
                 courants += [co] if co is not None else []
+        if where() == procs and openfoam.time_directories(procs)[-1][0] > (
+            openfoam.time_directories(foam)[-1][0] + 0.5 * dt
+        ):  # a decomposed run killed between its last write and its reconstruction
+            _run(["reconstructPar", "-newTimes"], rundir, log)
         written = [t for t, _ in openfoam.time_directories(foam)]
     missing = [
         t
