@@ -8,6 +8,13 @@ leg-age effect from the physics (the same steps) and from the machine (the same 
     .venv/bin/python bench/restart_cost.py run TEMPLATE WORKDIR [--steps 360] [--legs 1 3]
     .venv/bin/python bench/restart_cost.py run RUNDIR WORKDIR --from-time T [--steps 660]
     .venv/bin/python bench/restart_cost.py show RECORDS [--windows 6]
+    .venv/bin/python bench/restart_cost.py copy SCENE... --to DIR
+    .venv/bin/python bench/restart_cost.py workflow DIR
+
+``copy`` keeps, per scene run by the workflow (results/<scene>/), its solver benchmarks and
+per-step records (one per solver start) in DIR/<scene>/; ``workflow`` prints, from such
+copies, each run's wall and CPU seconds, solver starts and CPU per fluid step, and their
+ratios against the first: the whole run with restarts (solver.restart_every) against without.
 
 ``run``: TEMPLATE is a generated case (results/<scene>/cases/<case>, `snakemake cases`); the
 step is held fixed at the plan's (no adjustable step, so both runs take the same steps); each
@@ -114,11 +121,13 @@ def run(
                 sys.stderr,
                 steps=work / f"{name}_{k}.dat",
             )
+            took = time.monotonic() - t0
             print(
-                f"{name} leg {k}: {latest:.6g} -> {stop:.6g} s in "
-                f"{time.monotonic() - t0:.0f} s wall",
+                f"{name} leg {k}: {latest:.6g} -> {stop:.6g} s in {took:.0f} s wall",
                 file=sys.stderr,
             )
+            with open(work / f"{name}.walls", "a" if k else "w") as f:
+                f.write(f"{took:.1f}\n")  # the leg's wall time, the solver's launch included
 
 
 def per_step(files: list[Path]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -175,6 +184,14 @@ def show(records: Path, windows: int) -> None:
             + ", ".join(starts)
             + " CPU-s"
         )
+        walls = records / f"{name}.walls"
+        if walls.is_file():
+            w = np.loadtxt(walls, ndmin=1)
+            print(
+                f"  {name} wall per leg, the solver's launch included: "
+                + ", ".join(f"{x:g}" for x in w)
+                + f" s; in all {w.sum():g} s"
+            )
     print(
         "core-s per step (CPU-s per step and rank x ranks; a name ending r1 ran on 1 rank, "
         "the others on 2): "
@@ -191,6 +208,54 @@ def show(records: Path, windows: int) -> None:
         )
 
 
+def copy(scenes: list[str], to: Path) -> None:
+    """The solver benchmarks and per-step records of each scene's one case."""
+    for scene in scenes:
+        res = Path("results") / scene
+        runs = sorted((res / "runs").iterdir())
+        if len(runs) != 1:
+            raise SystemExit(f"{res}/runs: {len(runs)} cases; this compares runs of one case")
+        out = to / scene
+        if out.exists():
+            shutil.rmtree(out)
+        out.mkdir(parents=True)
+        for f in sorted((res / "benchmarks" / "simulate").glob("*.tsv")):
+            shutil.copy2(f, out / f.name)
+        for f in sorted((runs[0] / "postProcessing" / "coarsedrag.steps").glob("*/steps.dat")):
+            shutil.copy2(f, out / f"steps_{f.parent.name}.dat")
+        print(f"{scene}: {len(list(out.iterdir()))} files -> {out}")
+
+
+def workflow(where: Path) -> None:
+    """Wall and CPU seconds of each copied run (its solver chunks' benchmarks), its solver
+    starts (per-step records) and CPU per fluid step and rank."""
+    rows = []
+    for d in sorted(p for p in where.iterdir() if p.is_dir()):
+        bench = [np.atleast_2d(np.loadtxt(f, skiprows=1, usecols=(0, 9))) for f in
+                 sorted(d.glob("*.tsv"))]  # fmt: skip
+        wall = sum(float(b[:, 0].sum()) for b in bench)
+        cpu = sum(float(b[:, 1].sum()) for b in bench)
+        records = sorted(d.glob("steps_*.dat"), key=lambda f: float(f.stem.split("_", 1)[1]))
+        steps = [np.loadtxt(f, ndmin=2) for f in records]
+        n = sum(len(a) for a in steps)
+        solver_cpu = sum(float(a[-1, 1]) for a in steps)  # each start's CPU-s, start-up in
+        rows.append((d.name, wall, cpu, len(records), n, solver_cpu / n))
+    if not rows:
+        raise SystemExit(f"{where}: no copied run")
+    print(f"# copies in {where}: solver chunks' benchmarks (s, cpu_time) and per-step records")
+    for name, wall, cpu, starts, n, per in rows:
+        print(
+            f"{name}: {wall:.0f} s wall, {cpu:.0f} CPU-s (benchmarks); {starts} solver starts, "
+            f"{n} fluid steps, {per:.3f} CPU-s per step and rank (start-ups included)"
+        )
+    ref = rows[0]
+    for name, wall, cpu, _, _, per in rows[1:]:
+        print(
+            f"against {ref[0]}: {name} wall {wall / ref[1]:.3f}x, CPU {cpu / ref[2]:.3f}x, "
+            f"per step {per / ref[5]:.3f}x"
+        )
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -204,12 +269,21 @@ def main(argv: list[str] | None = None) -> int:
     s = sub.add_parser("show")
     s.add_argument("records", type=Path)
     s.add_argument("--windows", type=int, default=6)
+    c = sub.add_parser("copy")
+    c.add_argument("scenes", nargs="+")
+    c.add_argument("--to", type=Path, required=True)
+    w = sub.add_parser("workflow")
+    w.add_argument("copies", type=Path)
     args = ap.parse_args(argv)
     if args.cmd == "run":
         print(f"# {platform.node()} {platform.machine()}", file=sys.stderr)
         for legs in args.legs:
             run(args.template, args.work, args.steps, legs, args.start, args.ranks)
         show(args.work, 6)
+    elif args.cmd == "copy":
+        copy(args.scenes, args.to)
+    elif args.cmd == "workflow":
+        workflow(args.copies)
     else:
         show(args.records, args.windows)
     return 0

@@ -34,6 +34,12 @@ def _run(*args: str) -> str:
             ["show", "bench/figures/restart_cost_clustered"],
             "restart_cost_clustered.txt",
         ),
+        (
+            "restart_cost.py",
+            ["show", "bench/figures/restart_cost_small"],
+            "restart_cost_small.txt",
+        ),
+        ("restart_cost.py", ["workflow", "bench/figures/restart_every"], "restart_every.txt"),
         ("grid_dependence.py", [], "grid_dependence.txt"),
         # the grid controls' files sit beside these scripts' inputs: neither takes them up
         ("psolid_controls.py", [], "psolid_controls.txt"),
@@ -68,6 +74,35 @@ def test_restart_cost_leaves_out_each_legs_first_step_and_counts_increments(tmp_
     assert lines[4].endswith("included: 10.00, 7.00 CPU-s")
     assert lines[5].endswith("the others on 2): legs1 2.000, legs2 3.000")
     assert lines[6] == "against legs1: legs2 1.500x"
+
+
+def test_restart_cost_workflow_sums_the_chunks_and_counts_the_starts(tmp_path):
+    """Two copied runs: one start of 4 steps (10 CPU-s), against two starts of 2 steps each
+    (3 and 4 CPU-s) in two chunks; wall and CPU from the benchmarks, summed over chunks."""
+    mod = bench_script("restart_cost")
+    head = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
+    steps = "# Time  ExecutionTime [CPU-s]  ClockTime [s]  collision sub-cycles  Courant max\n"
+    a, b = tmp_path / "a-one", tmp_path / "b-two"
+    a.mkdir(), b.mkdir()
+    (a / "x.chunk1.tsv").write_text(head + "100\t0:01:40\t1\t1\t1\t1\t1\t1\t1\t200\n")
+    (a / "steps_0.dat").write_text(
+        steps + "".join(f"{i} {2.5 * i} {i} 1 0.1\n" for i in (1, 2, 3, 4))
+    )
+    for k in (1, 2):
+        (b / f"x.chunk{k}.tsv").write_text(head + "40\t0:00:40\t1\t1\t1\t1\t1\t1\t1\t70\n")
+    (b / "steps_0.dat").write_text(steps + "1 1 1 1 0.1\n2 3 2 1 0.1\n")
+    (b / "steps_2.dat").write_text(steps + "3 2 1 1 0.1\n4 4 2 1 0.1\n")
+    import contextlib
+    import io
+
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        mod.workflow(tmp_path)
+    lines = out.getvalue().splitlines()
+    assert lines[1].startswith("a-one: 100 s wall, 200 CPU-s (benchmarks); 1 solver starts, 4 ")
+    assert lines[1].endswith("2.500 CPU-s per step and rank (start-ups included)")
+    assert lines[2].startswith("b-two: 80 s wall, 140 CPU-s (benchmarks); 2 solver starts, 4 ")
+    assert lines[3] == "against a-one: b-two wall 0.800x, CPU 0.700x, per step 0.700x"
 
 
 def test_restart_cost_copies_only_the_start_time_of_a_run(tmp_path):
