@@ -695,8 +695,8 @@ def run_case(
         if not cfdem:
             per = int(meta["steps_per_snapshot"])  # type: ignore[call-overload]
             restart = int(meta.get("restart_every", 0))  # type: ignore[call-overload]
-            # whole write intervals, at least one, so that every leg ends on a write
-            every = max(restart // per, 1) if restart > 0 else 0
+            # the nearest whole number of write intervals, at least one: every leg ends on a write
+            every = max(round(restart / per), 1) if restart > 0 else 0
             legs, added = _restarts(since[0], legs, per * dt, every, baseline)
         for stop in legs:
             latest = openfoam.time_directories(where())[-1][0]
