@@ -8,13 +8,16 @@ leg-age effect from the physics (the same steps) and from the machine (the same 
     .venv/bin/python bench/restart_cost.py run TEMPLATE WORKDIR [--steps 360] [--legs 1 3]
     .venv/bin/python bench/restart_cost.py run RUNDIR WORKDIR --from-time T [--steps 660]
     .venv/bin/python bench/restart_cost.py show RECORDS [--windows 6]
-    .venv/bin/python bench/restart_cost.py copy SCENE... --to DIR
+    .venv/bin/python bench/restart_cost.py copy SCENE... --to DIR [--config FILE...]
     .venv/bin/python bench/restart_cost.py workflow DIR
 
 ``copy`` keeps, per scene run by the workflow (results/<scene>/), its solver benchmarks and
 per-step records (one per solver start) in DIR/<scene>/; ``workflow`` prints, from such
 copies, each run's wall and CPU seconds, solver starts and CPU per fluid step, and their
 ratios against the first: the whole run with restarts (solver.restart_every) against without.
+With ``--config`` (the scene and overlay files, merged in order as Snakemake does), ``copy``
+also keeps the cost model's estimate (`coarsedrag cost`), which ``workflow`` sets beside the
+measured wall time.
 
 ``run``: TEMPLATE is a generated case (results/<scene>/cases/<case>, `snakemake cases`); the
 step is held fixed at the plan's (no adjustable step, so both runs take the same steps); each
@@ -208,8 +211,21 @@ def show(records: Path, windows: int) -> None:
         )
 
 
-def copy(scenes: list[str], to: Path) -> None:
-    """The solver benchmarks and per-step records of each scene's one case."""
+def copy(scenes: list[str], to: Path, configs: list[Path] | None = None) -> None:
+    """The solver benchmarks and per-step records of each scene's one case (and, with
+    ``configs``, the cost model's estimate for it)."""
+    estimate = None
+    if configs:
+        from coarsedrag import config, cost
+
+        cfg = config.load(configs[0])
+        for extra in configs[1:]:
+            cfg = config.merge(cfg, config.load_yaml(extra))
+        cfg = config.validate(cfg)
+        rows = cost.table(cfg)
+        if len(rows) != 1:
+            raise SystemExit(f"{configs}: {len(rows)} cases; this compares runs of one case")
+        estimate = {**rows[0], "safety": float(cfg["cost"]["safety"])}
     for scene in scenes:
         res = Path("results") / scene
         runs = sorted((res / "runs").iterdir())
@@ -223,6 +239,8 @@ def copy(scenes: list[str], to: Path) -> None:
             shutil.copy2(f, out / f.name)
         for f in sorted((runs[0] / "postProcessing" / "coarsedrag.steps").glob("*/steps.dat")):
             shutil.copy2(f, out / f"steps_{f.parent.name}.dat")
+        if estimate is not None:
+            (out / "cost.json").write_text(json.dumps(estimate, indent=1) + "\n")
         print(f"{scene}: {len(list(out.iterdir()))} files -> {out}")
 
 
@@ -239,17 +257,27 @@ def workflow(where: Path) -> None:
         steps = [np.loadtxt(f, ndmin=2) for f in records]
         n = sum(len(a) for a in steps)
         solver_cpu = sum(float(a[-1, 1]) for a in steps)  # each start's CPU-s, start-up in
-        rows.append((d.name, wall, cpu, len(records), n, solver_cpu / n))
+        model = None
+        if (d / "cost.json").is_file():
+            e = json.loads((d / "cost.json").read_text())
+            model = 3600.0 * float(e["core_hours"]) / int(e["tasks"])  # without the safety
+        rows.append((d.name, wall, cpu, len(records), n, solver_cpu / n, model))
     if not rows:
         raise SystemExit(f"{where}: no copied run")
     print(f"# copies in {where}: solver chunks' benchmarks (s, cpu_time) and per-step records")
-    for name, wall, cpu, starts, n, per in rows:
+    for name, wall, cpu, starts, n, per, model in rows:
         print(
             f"{name}: {wall:.0f} s wall, {cpu:.0f} CPU-s (benchmarks); {starts} solver starts, "
             f"{n} fluid steps, {per:.3f} CPU-s per step and rank (start-ups included)"
+            + (
+                ""
+                if model is None
+                else f"; the cost model without its safety factor {model:.0f} s wall: "
+                f"measured {wall / model:.2f}x"
+            )
         )
     ref = rows[0]
-    for name, wall, cpu, _, _, per in rows[1:]:
+    for name, wall, cpu, _, _, per, _ in rows[1:]:
         print(
             f"against {ref[0]}: {name} wall {wall / ref[1]:.3f}x, CPU {cpu / ref[2]:.3f}x, "
             f"per step {per / ref[5]:.3f}x"
@@ -272,6 +300,7 @@ def main(argv: list[str] | None = None) -> int:
     c = sub.add_parser("copy")
     c.add_argument("scenes", nargs="+")
     c.add_argument("--to", type=Path, required=True)
+    c.add_argument("--config", type=Path, nargs="+", help="scene and overlay files, in order")
     w = sub.add_parser("workflow")
     w.add_argument("copies", type=Path)
     args = ap.parse_args(argv)
@@ -281,7 +310,7 @@ def main(argv: list[str] | None = None) -> int:
             run(args.template, args.work, args.steps, legs, args.start, args.ranks)
         show(args.work, 6)
     elif args.cmd == "copy":
-        copy(args.scenes, args.to)
+        copy(args.scenes, args.to, args.config)
     elif args.cmd == "workflow":
         workflow(args.copies)
     else:
