@@ -40,6 +40,11 @@ def _run(*args: str) -> str:
             "restart_cost_small.txt",
         ),
         ("restart_cost.py", ["workflow", "bench/figures/restart_every"], "restart_every.txt"),
+        (
+            "restart_cost.py",
+            ["workflow", "bench/figures/restart_every_2l"],
+            "restart_every_2l.txt",
+        ),
         ("grid_dependence.py", [], "grid_dependence.txt"),
         # the grid controls' files sit beside these scripts' inputs: neither takes them up
         ("psolid_controls.py", [], "psolid_controls.txt"),
