@@ -607,9 +607,9 @@ def _restarts(
     interval in seconds) inside each leg that writes on that grid and starts on it (a leg
     ending on a baseline time writes more often: it is not split; an adjustable-step leg
     that starts off the grid is shorter than one interval, see ``_stops``); and the restarts
-    added. A restart
-    costs a start-up (a few seconds), and MPPICFoam's cost per step rises within a leg on two
-    ranks and falls back at a restart (bench/restart_cost.py)."""
+    added. A restart costs a start-up (about a second of CPU at 70 k parcels, and the
+    solver's launch); MPPICFoam's cost per step rises within a leg on two ranks and falls
+    back at a restart (bench/restart_cost.py)."""
     if every <= 0 or interval <= 0:
         return list(stops), set()
     out: list[float] = []
