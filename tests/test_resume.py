@@ -281,6 +281,20 @@ def test_restarts_for_the_cost_fall_on_every_kth_write_of_a_leg():
     assert runner._restarts(16, [16.5], 2, 1)[0] == [16.5]  # shorter than one interval
 
 
+@pytest.mark.parametrize(("scene", "steps"), [("clusters", 218), ("clusters-2l", 218),
+                                              ("clusters-fr88", 338)])  # fmt: skip
+def test_the_scenes_restart_every_legs_are_what_the_readme_says(scene, steps):
+    """restart_every 200: every 2nd write at the plan's 109 steps per write, every write at
+    clusters-fr88's 338 (README, Benchmarks "Restarts")."""
+    from coarsedrag import config
+    from coarsedrag.cases import plan
+
+    cfg = config.validate(config.load(scene))
+    per = plan.plan_case(config.cases(cfg)[0], cfg).steps_per_snapshot
+    assert runner.restart_writes(cfg["solver"]["restart_every"], per) * per == steps
+    assert runner.restart_writes(0, per) == 0 and runner.restart_writes(1, per) == 1
+
+
 @needs_openfoam
 @pytest.mark.solver
 def test_restarts_for_the_cost_write_every_planned_time_and_leave_the_drive(tmp_path):

@@ -628,6 +628,12 @@ def _restarts(
     return out, added
 
 
+def restart_writes(restart_every: int, steps_per_write: int) -> int:
+    """Writes per leg for ``solver.restart_every`` steps: the nearest whole number, at least
+    one, so that every leg ends on a write (0: no restart for the cost)."""
+    return max(round(restart_every / steps_per_write), 1) if restart_every > 0 else 0
+
+
 def _on_grid(t: float, interval: float) -> bool:
     """Whether ``t`` is a whole number of ``interval`` (to round-off)."""
     return abs(t / interval - round(t / interval)) < 1e-6
@@ -695,8 +701,7 @@ def run_case(
         if not cfdem:
             per = int(meta["steps_per_snapshot"])  # type: ignore[call-overload]
             restart = int(meta.get("restart_every", 0))  # type: ignore[call-overload]
-            # the nearest whole number of write intervals, at least one: every leg ends on a write
-            every = max(round(restart / per), 1) if restart > 0 else 0
+            every = restart_writes(restart, per)
             legs, added = _restarts(since[0], legs, per * dt, every, baseline)
         for stop in legs:
             latest = openfoam.time_directories(where())[-1][0]
