@@ -8,6 +8,7 @@ leg-age effect from the physics (the same steps) and from the machine (the same 
     .venv/bin/python bench/restart_cost.py run TEMPLATE WORKDIR [--steps 360] [--legs 1 3]
     .venv/bin/python bench/restart_cost.py run RUNDIR WORKDIR --from-time T [--steps 660]
         [--env NAME=VALUE ...] [--tag -name]   (the solver's environment, e.g. its allocator)
+        [--sort]   (each leg's start with its parcels in cell order: coarsedrag.cloud_order)
     .venv/bin/python bench/restart_cost.py show RECORDS [--windows 6]
     .venv/bin/python bench/restart_cost.py copy SCENE... --to DIR [--config FILE...]
         (with --config: one scene, the one those files make)
@@ -82,14 +83,16 @@ def run(
     ranks: int = 2,
     env: list[str] | None = None,
     tag: str = "",
+    sort: bool = False,
 ) -> None:
     """One run of ``steps`` fixed steps in ``legs`` legs on ``ranks`` (1 or 2) MPI ranks, in
     WORKDIR/legs<legs><tag> (…r1 on one rank): from the template's beginning, or (``start``)
     from that written time of a decomposed run. ``env``: NAME=VALUE settings for the solver's
-    processes (e.g. GLIBC_TUNABLES=glibc.malloc.hugetlb=1), passed on by mpirun."""
+    processes (e.g. GLIBC_TUNABLES=glibc.malloc.hugetlb=1), passed on by mpirun. ``sort``:
+    each leg starts from its written cloud put in cell order (``coarsedrag.cloud_order``)."""
     import os
 
-    from coarsedrag import runner
+    from coarsedrag import cloud_order, runner
     from coarsedrag.readers import openfoam
 
     settings = dict(e.split("=", 1) for e in env or [])
@@ -135,7 +138,17 @@ def run(
         for k in range(legs):
             stop = (first + (k + 1) * per) * dt
             runner._set_end_time(control, stop)
-            latest = openfoam.time_directories(rundir / ("processor0" if ranks > 1 else ""))[-1][0]
+            where = rundir / ("processor0" if ranks > 1 else "")
+            latest, tdir = openfoam.time_directories(where)[-1]
+            if sort:
+                pattern = f"{'processor*/' if ranks > 1 else ''}{tdir.name}/lagrangian/*"
+                for cloud in sorted(rundir.glob(pattern)):
+                    n, was, now = cloud_order.sort_by_cell(cloud)
+                    print(
+                        f"{name} leg {k}: {cloud.relative_to(rundir)}: {n} parcels put in "
+                        f"cell order (median step {was:g} -> {now:g} cells)",
+                        file=sys.stderr,
+                    )
             t0 = time.monotonic()
             runner._stream(
                 command,
@@ -373,6 +386,8 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("--env", nargs="+", default=None, metavar="NAME=VALUE",
                    help="environment settings for the solver (e.g. an allocator's)")  # fmt: skip
     r.add_argument("--tag", default="", help="appended to the run's name (legs<N><tag>)")
+    r.add_argument("--sort", action="store_true",
+                   help="start each leg from its cloud put in cell order")  # fmt: skip
     s = sub.add_parser("show")
     s.add_argument("records", type=Path)
     s.add_argument("--windows", type=int, default=6)
@@ -387,7 +402,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"# {platform.node()} {platform.machine()}", file=sys.stderr)
         for legs in args.legs:
             run(args.template, args.work, args.steps, legs, args.start, args.ranks, args.env,
-                args.tag)  # fmt: skip
+                args.tag, args.sort)  # fmt: skip
         show(args.work, 6)
     elif args.cmd == "copy":
         copy(args.scenes, args.to, args.config)

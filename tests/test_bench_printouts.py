@@ -268,3 +268,58 @@ def test_redraw_flags_an_undetermined_bin_and_refuses_one_the_limit_uses(tmp_pat
     with pytest.raises(SystemExit, match="change the extrapolation"):
         mod.redraw("clusters-2l", figures)
     assert pd.read_csv(figures / "clusters-2l_corrections.csv")["reliable"][row].all()
+
+
+def _monitor_rows(mod, legs):
+    """A machine_monitor record: per leg a list of (wall s per step, compute probe ms)."""
+    lines = ["# synthetic", "\t".join(mod.COLUMNS)]
+    t = 0.0
+    for leg, course in legs.items():
+        steps, clock = 0, 0.0
+        for wall, probe in course:
+            steps += 10
+            clock += 10 * wall
+            t += 20.0
+            row = dict.fromkeys(mod.COLUMNS, "0")
+            row.update(unix_s=f"{t}", leg=leg, leg_steps=str(steps), leg_clock_s=f"{clock}",
+                       ranks="2", rss_mb="400", probe_compute_ms=f"{probe}",
+                       probe_memory_ms="20", steal_pct="1")  # fmt: skip
+            lines.append("\t".join(row[c] for c in mod.COLUMNS))
+    return "\n".join(lines) + "\n"
+
+
+def test_machine_monitor_summary_sets_wall_per_step_beside_the_probes(tmp_path):
+    mod = bench_script("machine_monitor")
+    # leg 0.1: the solver slows 1 -> 2 s per step while the compute probe stays at 20 ms;
+    # leg 0.2: both slow together (a slower machine)
+    slow = [(1.0 + i / 8, 20.0) for i in range(9)]
+    both = [(1.0 + i / 8, 20.0 * (1.0 + i / 8)) for i in range(9)]
+    rec = tmp_path / "m.tsv"
+    rec.write_text(_monitor_rows(mod, {"0.1": slow, "0.2": both}))
+    ivs = mod.intervals(mod.read(rec))
+    # the first sample of each leg opens it: 8 intervals per leg, none across legs
+    assert len(ivs) == 16 and {iv["leg"] for iv in ivs} == {"0.1", "0.2"}
+    assert ivs[0]["wall_per_step"] == pytest.approx(1.125)
+    out = mod.summary(rec)
+    leg1 = next(ln for ln in out.splitlines() if ln.startswith("leg 0.1:"))
+    leg2 = next(ln for ln in out.splitlines() if ln.startswith("leg 0.2:"))
+    assert "compute probe 20.0 -> 20.0 ms (1.00x)" in leg1
+    assert "(1.00x)" not in leg2.split("compute probe")[1].split(";")[0]
+    assert "wall/step 1.19 -> 1.94 s (1.63x)" in leg1
+    bad = tmp_path / "bad.tsv"
+    bad.write_text("a\tb\n1\t2\n")
+    with pytest.raises(SystemExit, match="not a machine_monitor record"):
+        mod.read(bad)
+
+
+def test_machine_monitor_record_stops_without_a_solver_and_keeps_what_exists(tmp_path):
+    mod = bench_script("machine_monitor")
+    out = tmp_path / "rec.tsv"
+    mod.record(tmp_path, out, every=0.01, max_hours=0.01)
+    rows = mod.read(out)
+    # no solver ran: three idle samples, then it stops; the probes were timed
+    assert len(rows) == 3 and all(r["ranks"] == "0" and r["leg"] == "-" for r in rows)
+    assert all(float(r["probe_compute_ms"]) > 0 and float(r["probe_memory_ms"]) > 0 for r in rows)
+    with pytest.raises(SystemExit, match="exists"):
+        mod.record(tmp_path, out, every=0.01, max_hours=0.01)
+    assert len(mod.read(out)) == 3
