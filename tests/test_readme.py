@@ -96,21 +96,25 @@ def test_the_readme_paper_cost_table_is_what_the_cost_model_prints():
 
 COST_CLAIM = re.compile(
     r"`coarsedrag cost ([\w-]+)`[^`0-9]{0,20}([\d.]+) (h|s) without its (?:1\.5 )?safety "
-    r"factor.{0,100}?([\d.]+) (h|s)(?: and \d+ chunks)? with it"
+    r"factor.{0,100}?([\d.]+) (h|s)(?: and (\d+) chunks)? with it"
 )
 
 
 def test_the_readme_cost_figures_are_what_the_cost_model_gives():
     """Every "`coarsedrag cost SCENE` gives A without its safety factor ... B with it" in the
     README is the model's figure (to the digits shown), so a changed default cannot leave
-    a stale number behind."""
+    a stale number behind; so is a number of chunks given with it (one case: its chunks)."""
     from coarsedrag import config, cost
 
     claims = COST_CLAIM.findall(_readme_text())
     assert len(claims) >= 5, claims
-    for scene, a, a_unit, b, b_unit in claims:
+    assert any(c[5] for c in claims), "no claim gives its chunks: the pattern went stale"
+    for scene, a, a_unit, b, b_unit, chunks in claims:
         cfg = config.validate(config.load(scene))
-        with_safety = sum(r["wall_hours"] for r in cost.table(cfg)) * 3600.0
+        rows = cost.table(cfg)
+        if chunks:
+            assert len(rows) == 1 and rows[0]["chunks"] == int(chunks), (scene, chunks, rows)
+        with_safety = sum(r["wall_hours"] for r in rows) * 3600.0
         safety = cfg["cost"]["safety"]
         for shown, unit, seconds in (
             (a, a_unit, with_safety / safety),
