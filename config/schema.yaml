@@ -81,6 +81,10 @@ properties:
         minimum: 0
         default: 0
         description: "dpmfoam/mppic: restart the solver from its last write after about this many fluid steps (the nearest whole number of write intervals, at least one: 200 is every 2nd write at 109 steps per write, every write at 338; the drive is not corrected at these restarts). On 2 ranks MPPICFoam's cost per step has been seen to rise within a leg and fall back at a restart (5 legs of 132 steps took 0.75x the CPU of one leg of 660 from a clustered state, bench/restart_cost.py), but repeated identical one-leg runs on one machine differ by nearly as much (bench/figures/restart_cost_repeat.txt): the gain is not established. Each restart costs a start-up of a few seconds, so it pays where a step costs a good fraction of a second; 0: restart only where the run must stop anyway"
+      sort_parcels:
+        type: boolean
+        default: false
+        description: "dpmfoam/mppic: before each solver start from a written time (a chunk, a restart), rewrite the cloud there with its parcels in cell order (coarsedrag.cloud_order; identities and values unchanged, only their order). The solver walks its parcels in list order, which loses all relation to space as they mix; see bench/restart_cost.py --sort for what it does to the cost per step"
       collision_resolution_steps: {type: integer, minimum: 5, default: 12}
       impact_speed_vt: {type: number, exclusiveMinimum: 0, default: 2.0}
       write_format:

@@ -87,9 +87,9 @@ def test_short_one_line_lists_are_reordered_too(tmp_path):
     assert f"4({' '.join(f'({i} 0 0)' for i in order)})" in (d / "UTurb").read_text()
 
 
-@pytest.mark.parametrize("defect", ["count", "binary", "compound"])
+@pytest.mark.parametrize("defect", ["count", "binary", "compound", "long-sublist"])
 def test_bad_lists_are_refused_and_nothing_is_rewritten(tmp_path, defect):
-    d, cells = _cloud(tmp_path)
+    d, cells = _cloud(tmp_path, n=16 if defect == "long-sublist" else 40)
     if defect == "count":
         _write(d, "age", _multi(["1.0"] * (cells.size - 1)), "scalarField")
         match = f"{cells.size - 1} entries for {cells.size} parcels"
@@ -97,9 +97,22 @@ def test_bad_lists_are_refused_and_nothing_is_rewritten(tmp_path, defect):
         binary = HEADER.replace("ascii", "binary").format(cls="scalarField", name="age")
         (d / "age").write_text(binary + "40(...)\n")
         match = "binary"
-    else:
+    elif defect == "compound":
         _write(d, "age", "2((0 0 0 1) 3 (0 0 0 1) 4)", "scalarField")
         match = "compound"
+    else:
+        # a list of lists (collision records): the 3rd parcel's 11 entries are written over
+        # 14 lines, and 2 + 1 + 1 + 1 + 11 lines come before its closing bracket: as many as
+        # the parcels (16): the count alone would not tell
+        rows = ["1(7)", "0()", "", "11", "(", *[str(i) for i in range(11)], ")"]
+        rows += ["0()"] * (cells.size - 3)
+        _write(
+            d,
+            "age",
+            _multi(rows).replace(f"{len(rows)}\n", f"{cells.size}\n", 1),
+            "labelFieldField",
+        )
+        match = "spans several lines"
     texts = {p.name: p.read_bytes() for p in d.iterdir()}
     with pytest.raises(openfoam.FoamReadError, match=match):
         cloud_order.sort_by_cell(d)

@@ -387,3 +387,44 @@ def test_the_adjustable_step_writes_every_planned_time_exactly(tmp_path):
     assert done["courant_max"] == pytest.approx(max(courant))
     snap = openfoam.read_snapshot(run, p.snapshot_times[-1])
     assert snap.n_particles == case.n_particles and np.isfinite(snap.u_g).all()
+
+
+@needs_openfoam
+@pytest.mark.solver
+def test_sorted_restarts_read_every_parcel_in_cell_order(tmp_path):
+    """solver.sort_parcels: at every solver start from a written time both ranks' clouds are
+    rewritten in cell order (DPMFoam's collision records included) before the solver reads
+    them, and the run goes on with every particle: the same identities, all times written."""
+    from coarsedrag import cloud_order
+    from coarsedrag.readers import openfoam
+
+    from .conftest import smoke_template
+
+    schedule = {"warmup_tau": 0.02, "snapshot_every_tau": 0.01, "snapshots": 2}
+    schedule |= {"baseline_snapshots": 0}
+    _, case, p, tmpl = smoke_template(
+        tmp_path / "tmpl", tasks=2, schedule=schedule,
+        solver={"restart_every": 1, "sort_parcels": True},
+    )  # fmt: skip
+    run, log = tmp_path / "run", tmp_path / "log.txt"
+    done = runner.run_case(tmpl, run, log, tasks=2)
+    text = log.read_text()
+    assert "not reordered" not in text
+    starts = len(re.findall(r"(?m)^\$ .*DPMFoam -parallel$", text))
+    done_sorts = re.findall(r"(?m)^parcels of (\S+) put in cell order: (\d+) parcels", text)
+    assert starts > 2 and len(done_sorts) == 2 * (starts - 1)  # both ranks, all but the first
+    assert sum(int(n) for _, n in done_sorts[:2]) == case.n_particles
+    # a restart time's clouds, as the solver read them, are in cell order on both ranks
+    first_restart = Path(done_sorts[0][0]).parent.parent.name
+    for rank in ("processor0", "processor1"):
+        cloud = run / rank / first_restart / "lagrangian" / "kinematicCloud"
+        cells = cloud_order.parcel_cells(cloud)
+        assert np.all(np.diff(cells) >= 0)
+    written = [t for t in done["written"] if t > 0]
+    np.testing.assert_allclose(written[-len(p.snapshot_times) :], p.snapshot_times, rtol=1e-9)
+    end = openfoam.read_snapshot(run, p.snapshot_times[-1])
+    assert end.n_particles == case.n_particles and np.isfinite(end.u_g).all()
+    first, last = (openfoam.read_cloud(openfoam.nearest_time(run, t, 1e-6 * p.dt))
+                   for t in (written[0], written[-1]))  # fmt: skip
+    assert first.ids.size == case.n_particles
+    assert np.array_equal(np.sort(first.ids), np.sort(last.ids))

@@ -12,9 +12,12 @@ values are untouched; only the order changes (the solver's own sums over parcels
 round differently, and its random numbers fall to other parcels).
 
 Only ascii lists are rewritten (one entry per line, or OpenFOAM's one-line form for a short
-list of numbers or vectors: what these cases write); a uniform
-list (``N{value}``) needs no change; a binary file or a list whose length differs from the
-parcel count is refused with a message naming it, and nothing is rewritten then.
+list of numbers or vectors: what these cases write); a uniform list (``N{value}``) needs no
+change; a binary file, a list whose length differs from the parcel count, or one with an
+entry over several lines (a parcel's sub-list of more than 10 entries, as DPMFoam's collision
+records of a parcel with many contacts) is refused with a message naming it, and nothing is
+rewritten then. OpenFOAM reads a cloud in file order and matches its collision records by
+the parcels' identities, so the order carries no meaning of its own.
 """
 
 from __future__ import annotations
@@ -69,6 +72,14 @@ def _split(path: Path, text: str) -> tuple[str, int, list[str], str] | None:
     if end < 0:
         raise FoamReadError(f"{path}: the list of {n} entries is not closed (truncated?)")
     entries = text[open_ + 1 : end].split("\n") if n else []
+    # a parcel's own sub-list of more than 10 entries (DPMFoam's collision records) spans
+    # lines, and its closing line would end the search early: whatever follows the list must
+    # be comments only, and no entry may be a blank line or a bracket alone
+    rest = [ln.strip() for ln in text[end + 2 :].splitlines()]
+    if any(ln and not ln.startswith("//") for ln in rest) or any(
+        e.strip() in ("", "(", ")") for e in entries
+    ):
+        raise FoamReadError(f"{path}: an entry spans several lines (a long sub-list)")
     if len(entries) != n:
         raise FoamReadError(f"{path}: {len(entries)} lines for a list of {n} entries")
     return text[: open_ + 1], n, entries, text[end:]

@@ -21,7 +21,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TextIO
 
-from . import atomic, drive
+from . import atomic, cloud_order, drive
 from .readers import openfoam
 
 TIME_LINE = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
@@ -169,7 +169,7 @@ SCHEDULE_KEYS = frozenset({"snapshot_times", "snapshot_steps", "warmup_end", "pl
 
 # how the runner runs a case, not what it computes: a run directory made under another value
 # resumes under the template's
-RUNNER_KEYS = frozenset({"restart_every"})
+RUNNER_KEYS = frozenset({"restart_every", "sort_parcels"})
 
 
 # written by the runner (end time, write interval) or only the initial condition
@@ -550,6 +550,31 @@ def _time_dirs_at(rundir: Path, t: float, dt: float) -> list[Path]:
     return found
 
 
+def sort_clouds(where: Path, latest: float, dt: float, log: TextIO) -> None:
+    """``solver.sort_parcels``: the clouds a solver start reads (``where``: the case, or each
+    processor directory of ``where``'s parent) put in cell order (``cloud_order``). Sorting
+    only changes the parcels' order; where a cloud cannot be reordered, the log says why and
+    the run goes on with it as written."""
+    roots = (
+        sorted(where.parent.glob("processor*")) if where.name.startswith("processor") else [where]
+    )
+    for root in roots:
+        for tt, tdir in openfoam.time_directories(root):
+            if abs(tt - latest) > 0.5 * dt:
+                continue
+            for cloud in sorted(p for p in (tdir / "lagrangian").glob("*") if p.is_dir()):
+                try:
+                    n, was, now = cloud_order.sort_by_cell(cloud)
+                except openfoam.FoamReadError as exc:
+                    log.write(f"parcels not reordered: {exc}\n")
+                    continue
+                log.write(
+                    f"parcels of {cloud} put in cell order: {n} parcels, consecutive ones a "
+                    f"median {was:g} -> {now:g} cells apart\n"
+                )
+    log.flush()
+
+
 def _stops(
     latest: float,
     warm: float,
@@ -733,6 +758,9 @@ def run_case(
             if tasks > 1:
                 if not (rundir / "processor0").is_dir():  # else resume the decomposed run
                     _run(["decomposePar"], rundir, log)
+            if meta.get("sort_parcels") and latest > 0.5 * dt:
+                sort_clouds(where(), latest, dt, log)
+            if tasks > 1:
                 launcher = [mpi, "-np", str(tasks)]
                 if mpi.endswith("mpirun"):
                     launcher[1:1] = ["--allow-run-as-root", "--oversubscribe"]

@@ -468,6 +468,8 @@ def write_case(
         # the runner restarts the solver from its last write after about this many steps
         # (0: only where it must); how it runs, not what it computes (runner.RUNNER_KEYS)
         "restart_every": int(cfg["solver"].get("restart_every", 0)),
+        # each solver start from a written time reads its cloud put in cell order first
+        "sort_parcels": bool(cfg["solver"].get("sort_parcels", False)),
     }
     (d / "coarsedrag.json").write_text(json.dumps(meta, indent=2))
     return d
