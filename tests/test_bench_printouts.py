@@ -67,6 +67,11 @@ def _run(*args: str) -> str:
             )
             for leg in ("0.174", "0.127")
         ],
+        (
+            "machine_monitor.py",
+            ["summary", "bench/figures/machine_monitor_clusters.tsv"],
+            "machine_monitor_clusters.txt",
+        ),
         ("grid_dependence.py", [], "grid_dependence.txt"),
         # the grid controls' files sit beside these scripts' inputs: neither takes them up
         ("psolid_controls.py", [], "psolid_controls.txt"),
