@@ -19,7 +19,9 @@ solver; a solver that slows on its own (its data, its memory state) leaves them 
 
 ``summary`` prints, per leg of the record, the wall seconds per step of its first and last
 thirds beside the probes' medians over the same samples, the steal share and the ranks'
-memory, and the correlation over all intervals between wall per step and each probe.
+memory; the wall per step where the compute probe was fast and where it was slow (above 1.2x
+its median), in all and per leg; and the correlation over all intervals between wall per step
+and each probe.
 """
 
 from __future__ import annotations
@@ -103,6 +105,8 @@ def latest_leg(rundir: Path) -> tuple[str, int, float]:
     return legs[-1].parent.name, len(rows), (float(rows[-1][2]) if rows else 0.0)
 
 
+# an interval's compute probe above this many times the record's median counts as slow
+SLOW = 1.2
 _ARRAY = np.ones(8 * 1024 * 1024)  # 64 MiB of float64
 
 
@@ -238,6 +242,29 @@ def summary(path: Path) -> str:
             f"steal {a[3]:.1f} -> {b[3]:.1f} %; ranks' RSS {a[4]:.0f} -> {b[4]:.0f} MB"
         )
     w = np.array([float(iv["wall_per_step"]) for iv in ivs])
+    n = np.array([float(iv["steps"]) for iv in ivs])
+    c = np.array([float(iv["compute"]) for iv in ivs])
+    slow = c > SLOW * float(np.median(c))
+    lines.append(
+        f"compute probe: median {np.median(c):.2f} ms, {c.min():.2f}-{c.max():.2f}; "
+        f"{int(slow.sum())} of {len(ivs)} intervals above {SLOW:g}x its median "
+        f"({np.min(c[slow]) if slow.any() else float('nan'):.2f} ms and up)"
+    )
+    if slow.any() and (~slow).any():
+        ws = float((w[slow] * n[slow]).sum() / n[slow].sum())
+        wf = float((w[~slow] * n[~slow]).sum() / n[~slow].sum())
+        lines.append(
+            f"wall/step where the probe was fast {wf:.2f} s, slow {ws:.2f} s ({ws / wf:.2f}x)"
+        )
+    per_leg = []
+    for leg, ps in sorted(legs.items(), key=lambda kv: float(kv[0])):
+        f = [p for p in ps if float(p["compute"]) <= SLOW * float(np.median(c))]
+        if f:
+            k = sum(float(p["steps"]) for p in f)
+            per_leg.append(
+                f"{leg} {sum(float(p['wall_per_step']) * float(p['steps']) for p in f) / k:.2f}"
+            )
+    lines.append("wall/step per leg, fast-probe intervals only: " + ", ".join(per_leg))
     for key in ("compute", "memory", "steal", "rss", "minflt"):
         x = np.array([float(iv[key]) for iv in ivs])
         r = float(np.corrcoef(w, x)[0, 1]) if x.std() > 0 and w.std() > 0 else float("nan")

@@ -311,6 +311,12 @@ def test_machine_monitor_summary_sets_wall_per_step_beside_the_probes(tmp_path):
     assert "compute probe 20.0 -> 20.0 ms (1.00x)" in leg1
     assert "(1.00x)" not in leg2.split("compute probe")[1].split(";")[0]
     assert "wall/step 1.19 -> 1.94 s (1.63x)" in leg1
+    # the probes' median is 21.25 ms: leg 0.2's is above 1.2x that from its 4th interval on
+    assert "median 21.25 ms, 20.00-40.00; 6 of 16 intervals above 1.2x its median (27.50" in out
+    fast = [1.0 + i / 8 for i in range(1, 9)] + [1.125, 1.25]
+    slow = [1.0 + i / 8 for i in range(3, 9)]
+    assert f"fast {np.mean(fast):.2f} s, slow {np.mean(slow):.2f} s" in out
+    assert "fast-probe intervals only: 0.1 1.56, 0.2 1.19" in out
     bad = tmp_path / "bad.tsv"
     bad.write_text("a\tb\n1\t2\n")
     with pytest.raises(SystemExit, match="not a machine_monitor record"):
