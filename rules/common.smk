@@ -125,7 +125,18 @@ def case_setup(wildcards):
 
     keys = ("material", "domain", "schedule", "backend", "solver")
     setup = {k: config[k] for k in keys} | {"case": repr(CASES[wildcards.case])}
+    # a setting added later leaves the set-up of existing results as it was at its default
+    # (their templates are not regenerated, nor their solver jobs rerun, for it)
+    setup["solver"] = {
+        k: v
+        for k, v in setup["solver"].items()
+        if not (k in ADDED_LATER and v == ADDED_LATER[k])
+    }
     return json.dumps(setup, sort_keys=True, default=str)
+
+
+# solver settings added after results existed, with the default that changes nothing
+ADDED_LATER = {"sort_parcels": False}
 
 
 def get_rundir(wildcards):
