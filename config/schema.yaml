@@ -84,7 +84,7 @@ properties:
       sort_parcels:
         type: boolean
         default: false
-        description: "dpmfoam/mppic: before each solver start from a written time (a chunk, a restart), rewrite the cloud there with its parcels in cell order (coarsedrag.cloud_order; identities and values unchanged, only their order). The solver walks its parcels in list order, which loses all relation to space as they mix; see bench/restart_cost.py --sort for what it does to the cost per step"
+        description: "dpmfoam/mppic: before each solver start from a written time (a chunk, a restart), rewrite the cloud there with its parcels in cell order (coarsedrag.cloud_order; identities and values unchanged, only their order). The solver walks its parcels in list order, which loses all relation to space as they mix: from a clustered `clusters` state, one leg of 218 steps on 2 ranks took 0.58x the CPU per step from its cloud sorted, in runs alternated A B A B (bench/restart_cost.py --sort, bench/figures/restart_cost_sort.txt); the order decays again within a leg, so it pays with restart_every. A cloud that cannot be reordered (binary, a parcel's long collision-record list) is logged and read as written"
       collision_resolution_steps: {type: integer, minimum: 5, default: 12}
       impact_speed_vt: {type: number, exclusiveMinimum: 0, default: 2.0}
       write_format:

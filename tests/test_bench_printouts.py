@@ -67,6 +67,7 @@ def _run(*args: str) -> str:
             )
             for leg in ("0.174", "0.127")
         ],
+        ("restart_cost.py", ["show", "bench/figures/restart_cost_sort"], "restart_cost_sort.txt"),
         (
             "machine_monitor.py",
             ["summary", "bench/figures/machine_monitor_clusters.tsv"],

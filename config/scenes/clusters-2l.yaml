@@ -18,6 +18,7 @@ backend: mppic
 solver:
   tasks: 2
   restart_every: 200  # fresh MP-PIC legs have cost less per step; not established (README)
+  sort_parcels: true  # each restart reads its parcels in cell order: 0.58x the CPU per step (README)
   cfl: 0.15
   mppic: {p_solid: 0.1}
 analysis:
