@@ -92,7 +92,7 @@ def run(
     each leg starts from its written cloud put in cell order (``coarsedrag.cloud_order``)."""
     import os
 
-    from coarsedrag import cloud_order, runner
+    from coarsedrag import runner
     from coarsedrag.readers import openfoam
 
     settings = dict(e.split("=", 1) for e in env or [])
@@ -139,16 +139,9 @@ def run(
             stop = (first + (k + 1) * per) * dt
             runner._set_end_time(control, stop)
             where = rundir / ("processor0" if ranks > 1 else "")
-            latest, tdir = openfoam.time_directories(where)[-1]
-            if sort:
-                pattern = f"{'processor*/' if ranks > 1 else ''}{tdir.name}/lagrangian/*"
-                for cloud in sorted(rundir.glob(pattern)):
-                    n, was, now = cloud_order.sort_by_cell(cloud)
-                    print(
-                        f"{name} leg {k}: {cloud.relative_to(rundir)}: {n} parcels put in "
-                        f"cell order (median step {was:g} -> {now:g} cells)",
-                        file=sys.stderr,
-                    )
+            latest = openfoam.time_directories(where)[-1][0]
+            if sort:  # as the runner does for solver.sort_parcels (it logs each cloud)
+                runner.sort_clouds(where, latest, dt, sys.stderr)
             t0 = time.monotonic()
             runner._stream(
                 command,

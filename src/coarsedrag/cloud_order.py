@@ -4,10 +4,11 @@ OpenFOAM keeps a cloud's parcels in a list in the order it read or created them 
 that list every step, reading and scattering cell data for each parcel. The packing writes
 them in space order (in a fresh `clusters` run consecutive parcels are a median of 6 cells
 apart); as they mix, the list order loses all relation to space (a median 6,000 cells apart
-after 10 tau_p, of 21,000 per rank), and each parcel's cell data is a cache miss away from its
-predecessor's. Every per-parcel list a time directory holds is written in the same order, so
-rewriting each of them with one permutation, the parcels sorted by cell, gives a restart the
-same cloud in an order that walks the mesh. The parcels' identities (origProcId, origId) and
+from about 17 tau_p on, of 21,000 per rank: bench/parcel_order.py), and each parcel's cell
+data is a cache miss away from its predecessor's (in a clustered leg, 0.58x the CPU per step
+when sorted: bench/figures/restart_cost_sort.txt). Every per-parcel list a time directory
+holds is written in the same order, so rewriting each of them with one permutation, the
+parcels sorted by cell, gives a restart the same cloud in an order that walks the mesh. The parcels' identities (origProcId, origId) and
 values are untouched; only the order changes (the solver's own sums over parcels may then
 round differently, and its random numbers fall to other parcels).
 
