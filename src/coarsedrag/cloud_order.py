@@ -8,9 +8,10 @@ from about 17 tau_p on, of 21,000 per rank: bench/parcel_order.py), and each par
 data is a cache miss away from its predecessor's (in a clustered leg, 0.58x the CPU per step
 when sorted: bench/figures/restart_cost_sort.txt). Every per-parcel list a time directory
 holds is written in the same order, so rewriting each of them with one permutation, the
-parcels sorted by cell, gives a restart the same cloud in an order that walks the mesh. The parcels' identities (origProcId, origId) and
-values are untouched; only the order changes (the solver's own sums over parcels may then
-round differently, and its random numbers fall to other parcels).
+parcels sorted by cell, gives a restart the same cloud in an order that walks the mesh. The
+parcels' identities (origProcId, origId) and values are untouched; only the order changes (the
+solver's own sums over parcels may then round differently, and its random numbers fall to
+other parcels).
 
 Only ascii lists are rewritten (one entry per line, or OpenFOAM's one-line form for a short
 list of numbers or vectors: what these cases write); a uniform list (``N{value}``) needs no
