@@ -406,7 +406,12 @@ def limit_vs_phi(
                     "-",
                     color=color,
                     lw=1,
-                    label=rf"fit: $\kappa$ = {kv:.2f} [{klo:.2f}, {khi:.2f}]",
+                    label=rf"fit: $\kappa$ = {kv:.2f} "
+                    + (
+                        f"[{klo:.2f}, {khi:.2f}]"
+                        if np.isfinite(klo) and np.isfinite(khi)
+                        else "(no interval)"
+                    ),
                 )
             rows.append(g)
         ax.plot(
