@@ -190,3 +190,22 @@ def test_a_closure_refuses_filters_wider_than_a_third_of_the_lateral_box():
         config.validate(cfg)
     cfg["purpose"] = "demo"  # showing the machinery: allowed (and not a closure)
     config.validate(cfg)
+
+
+def test_settings_added_later_are_left_out_only_at_their_schema_default():
+    """rules/common.smk's ADDED_LATER keeps a solver key out of the case set-up (so existing
+    results are not regenerated for it) only at the value that changes nothing: its schema
+    default. A wrong value there would leave a real change of set-up unseen."""
+    import ast
+
+    import yaml
+
+    text = (config.ROOT / "rules" / "common.smk").read_text()
+    tree = ast.parse(text[text.index("ADDED_LATER = ") :].splitlines()[0])
+    added = ast.literal_eval(tree.body[0].value)  # type: ignore[attr-defined]
+    schema = yaml.safe_load((config.ROOT / "config" / "schema.yaml").read_text())
+    solver = schema["properties"]["solver"]["properties"]
+    assert added, "ADDED_LATER is empty: nothing to check"
+    for key, value in added.items():
+        assert key in solver, f"ADDED_LATER names {key!r}, not a solver setting"
+        assert solver[key].get("default") == value, (key, value, solver[key].get("default"))
