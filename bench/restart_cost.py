@@ -2,7 +2,7 @@
 run on this machine once in one leg and once in several (each a fresh solver start from the
 last written time), one after the other: the CPU and wall seconds per fluid step in windows
 of simulated time and in all. The long `clusters` record's CPU per step rose within each leg
-and fell back at most restarts (bench/figures/clusters_steps_*.dat); this separates a
+and fell back at most restarts (bench/figures/clusters-38tau_steps_*.dat); this separates a
 leg-age effect from the physics (the same steps) and from the machine (the same machine).
 
     .venv/bin/python bench/restart_cost.py run TEMPLATE WORKDIR [--steps 360] [--legs 1 3]

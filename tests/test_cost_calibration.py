@@ -55,15 +55,15 @@ def test_committed_fixed_step_runs_agree_with_the_cost_model_within_30_percent()
 
 
 def test_the_adjustable_step_model_counts_the_steps_the_solver_took():
-    # the long `clusters` run (maxCo 0.5): its per-step record against cost.fluid_steps;
+    # the long `clusters` runs to 38 tau_p (maxCo 0.5): the per-step record against cost.fluid_steps;
     # its wall time is not within 30 % (the CPU per step rises as it clusters, which the
     # model's fixed figure does not follow: the README and cost_calibration.txt say by how
     # much), so only the step count is held to a tolerance here
     rows = [r for r in load_script().compare(FIGURES) if r.get("steps")]
-    assert [r["scene"] for r in rows] == ["clusters"], rows
-    r = rows[0]
+    assert "clusters-38tau" in [r["scene"] for r in rows], rows
+    r = next(r for r in rows if r["scene"] == "clusters-38tau")
     assert r["steps"] == pytest.approx(r["model_steps"], rel=0.10)
-    cfg = config.validate(config.load("clusters"))
+    cfg = config.validate(config.load("clusters-38tau"))
     plan = plan_case(config.cases(cfg)[0], cfg)
     # the plan's fixed count would be far off, for the model and for the run
     assert r["model_steps"] > 1.3 * plan.total_steps
