@@ -55,7 +55,7 @@ def test_committed_fixed_step_runs_agree_with_the_cost_model_within_30_percent()
 
 
 def test_the_adjustable_step_model_counts_the_steps_the_solver_took():
-    # the long `clusters` runs to 38 tau_p (maxCo 0.5): the per-step record against cost.fluid_steps;
+    # the long `clusters` runs to 38 tau_p (maxCo 0.5): the step record against cost.fluid_steps;
     # its wall time is not within 30 % (the CPU per step rises as it clusters, which the
     # model's fixed figure does not follow: the README and cost_calibration.txt say by how
     # much), so only the step count is held to a tolerance here
