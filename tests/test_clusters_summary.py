@@ -52,7 +52,15 @@ def test_a_drive_log_copy_is_not_taken_for_a_case_check(tmp_path):
 
 
 @pytest.mark.parametrize(
-    "scene", ["clusters-small", "clusters-2l", "clusters-20tau", "clusters-38tau", "clusters-fr88"]
+    "scene",
+    [
+        "clusters-small",
+        "clusters-2l",
+        "clusters-20tau",
+        "clusters-38tau",
+        "clusters",
+        "clusters-fr88",
+    ],
 )
 def test_the_committed_printout_is_what_the_script_prints_from_the_copies(scene):
     out = subprocess.run(
