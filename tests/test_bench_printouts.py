@@ -68,11 +68,14 @@ def _run(*args: str) -> str:
             for leg in ("0.174", "0.127")
         ],
         ("restart_cost.py", ["show", "bench/figures/restart_cost_sort"], "restart_cost_sort.txt"),
-        (
-            "machine_monitor.py",
-            ["summary", "bench/figures/machine_monitor_clusters.tsv"],
-            "machine_monitor_clusters.txt",
-        ),
+        *[
+            (
+                "machine_monitor.py",
+                ["summary", f"bench/figures/machine_monitor_clusters{tag}.tsv"],
+                f"machine_monitor_clusters{tag}.txt",
+            )
+            for tag in ("", "_ext1", "_ext2")
+        ],
         ("grid_dependence.py", [], "grid_dependence.txt"),
         # the grid controls' files sit beside these scripts' inputs: neither takes them up
         ("psolid_controls.py", [], "psolid_controls.txt"),
