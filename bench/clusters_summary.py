@@ -295,6 +295,10 @@ def solver_cost(res: Path, case: str, earlier: list[Path] | None = None) -> list
     return [f for f in files if f not in noop]
 
 
+# a chunk's job this short found its chunk already run (a resumed or extended run)
+NOOP_JOB_S = 60.0
+
+
 def chunk_costs(res: Path, case: str) -> None:
     """Chunk by chunk, the solver's wall seconds beside the cost model's without its safety
     factor (``cost.compare_chunks``): from the per-step record (the launches, decomposition
@@ -316,7 +320,9 @@ def chunk_costs(res: Path, case: str) -> None:
     for k in range(1, 100):
         bench = res / "benchmarks" / "simulate" / f"{case}.chunk{k}.tsv"
         if bench.is_file():
-            jobs[k] = float(pd.read_csv(bench, sep="\t")["s"].sum())
+            s = float(pd.read_csv(bench, sep="\t")["s"].sum())
+            if s >= NOOP_JOB_S:  # else a resumed workflow's job for a chunk already run
+                jobs[k] = s
     print(
         "by chunk, wall against the cost model without its safety factor: "
         + "; ".join(
