@@ -26,7 +26,7 @@ backend: mppic
 solver:
   tasks: 2
   restart_every: 200  # fresh MP-PIC legs have cost less per step; not established (README)
-  sort_parcels: true  # each restart reads its parcels in cell order: 0.58x the CPU per step (README)
+  sort_parcels: true  # restarts read their parcels in cell order: 0.58x the CPU per step in a bench, not seen over 38-52 tau_p on a slower machine (README)
   cfl: 0.15
   max_courant: 0.5
   mppic: {p_solid: 0.1}
