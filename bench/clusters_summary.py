@@ -268,7 +268,7 @@ def solver_cost(res: Path, case: str, earlier: list[Path] | None = None) -> list
         return []
     earlier = [f for f in earlier or [] if f"{case}.chunk" in f.name]
     tables = [(f, pd.read_csv(f, sep="\t")) for f in files]
-    noop = [f for f, t in tables if float(t["s"].sum()) < 60.0] if earlier else []
+    noop = [f for f, t in tables if float(t["s"].sum()) < cost.NOOP_JOB_S] if earlier else []
     kept = [t for f, t in tables if f not in noop]
     kept += [pd.read_csv(f, sep="\t") for f in earlier or []]
     rows = pd.concat(kept, ignore_index=True)
@@ -295,10 +295,6 @@ def solver_cost(res: Path, case: str, earlier: list[Path] | None = None) -> list
     return [f for f in files if f not in noop]
 
 
-# a chunk's job this short found its chunk already run (a resumed or extended run)
-NOOP_JOB_S = 60.0
-
-
 def chunk_costs(res: Path, case: str) -> None:
     """Chunk by chunk, the solver's wall seconds beside the cost model's without its safety
     factor (``cost.compare_chunks``): from the per-step record (the launches, decomposition
@@ -321,7 +317,7 @@ def chunk_costs(res: Path, case: str) -> None:
         bench = res / "benchmarks" / "simulate" / f"{case}.chunk{k}.tsv"
         if bench.is_file():
             s = float(pd.read_csv(bench, sep="\t")["s"].sum())
-            if s >= NOOP_JOB_S:  # else a resumed workflow's job for a chunk already run
+            if s >= cost.NOOP_JOB_S:
                 jobs[k] = s
     print(
         "by chunk, wall against the cost model without its safety factor: "

@@ -60,7 +60,7 @@ def measured(
     first = sorted(figures.glob(f"{scene}_first-run_benchmark_{case}.chunk*.tsv"))
     tables = [pd.read_csv(f, sep="\t") for f in files]
     if first:
-        tables = [t for t in tables if float(t["s"].sum()) >= 60.0]
+        tables = [t for t in tables if float(t["s"].sum()) >= cost.NOOP_JOB_S]
         tables += [pd.read_csv(f, sep="\t") for f in first]
     if not tables:
         return math.nan, math.nan, 0, None

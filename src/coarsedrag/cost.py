@@ -392,6 +392,10 @@ def estimate_case(case: Case, cfg: Mapping[str, Any]) -> Estimate:
     return estimate(case, cfg, plan_case(case, cfg))
 
 
+# a restart chunk's Snakemake job shorter than this [s] found its chunk already run (a resumed
+# or extended run's no-op job): the bench scripts leave its benchmark file out
+NOOP_JOB_S = 60.0
+
 COLUMNS = (
     "case backend tasks n_particles cells cfd_steps dem_steps core_hours wall_hours "
     "mem_mb_per_task chunks runtime_min_per_chunk"
