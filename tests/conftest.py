@@ -40,6 +40,35 @@ def smoke_template(directory, **kwargs):
     return validation.smoke_case(directory, **kwargs)
 
 
+PROJECT_FILES = (".venv", "Snakefile", "rules", "scripts", "envs", "profiles", "config", "src")
+
+
+@pytest.fixture(scope="session")
+def smoke_project(tmp_path_factory):
+    """A directory laid out like the project root (its files linked in) where the smoke scene
+    has been run end to end by ``.venv/bin/snakemake -c2 --configfile config/scenes/smoke.yaml``,
+    as the README says: (directory, the finished process). One real run shared by
+    test_workflow's end-to-end checks and test_readme's ``--report`` command (which needs a
+    finished run), instead of one each."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    d = tmp_path_factory.mktemp("project")
+    for name in PROJECT_FILES:
+        (d / name).symlink_to(root / name)
+    snakemake = str(Path(sys.executable).with_name("snakemake"))
+    done = subprocess.run(
+        [snakemake, "-c2", "--configfile", "config/scenes/smoke.yaml"],
+        cwd=d,
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
+    return d, done
+
+
 def random_snapshot(
     seed: int = 0,
     shape: tuple[int, int, int] = (6, 5, 7),

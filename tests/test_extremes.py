@@ -112,6 +112,7 @@ def test_empty_bins_never_reach_a_figure(tmp_path):
     assert len(data) and np.isfinite(drawn).all()  # neither NaN nor inf reaches the figure
 
 
+MAX_CORNER_STEPS = 40
 CORNERS = [
     (50e-6, 0.005),
     (50e-6, 0.3),
@@ -126,11 +127,20 @@ CORNERS = [
 @pytest.mark.solver
 @pytest.mark.parametrize(("d_p", "phi"), CORNERS)
 def test_corners_run_clean_through_the_analysis(tmp_path, d_p, phi):
-    """Pack (LIGGGHTS), run (DPMFoam) the smoke duration, convert, filter, analyse, draw: no
-    NaN, nothing lost, all particles in the box, momentum bounded, finite figures."""
+    """Pack (LIGGGHTS), run (DPMFoam) the smoke duration or about MAX_CORNER_STEPS fluid
+    steps, whichever is fewer, convert, filter, analyse, draw: no NaN, nothing lost, all
+    particles in the box, momentum bounded, finite figures. (The smoke duration is 162 steps
+    at 500 um; the long runs at the corners are bench/stability.py's.)"""
     cfg = config.validate(_cfg(d_p, phi))
     case = config.cases(cfg)[0]
     p = plan.plan_case(case, cfg)
+    if p.total_steps > MAX_CORNER_STEPS:
+        scale = MAX_CORNER_STEPS / p.total_steps
+        for key in ("warmup_tau", "snapshot_every_tau"):
+            cfg["schedule"][key] = float(cfg["schedule"][key]) * scale
+        cfg = config.validate(cfg)
+        p = plan.plan_case(case, cfg)
+        assert p.total_steps <= 1.5 * MAX_CORNER_STEPS and p.snapshot_times[0] > 0
     x = stages.initial_positions(case, cfg, tmp_path / "packing")
     tmpl = dpmfoam.write_case(case, cfg, p, tmp_path / "tmpl", x)
     from coarsedrag import runner

@@ -3,7 +3,8 @@ dry runs (``-n`` appended: a real run is the demo or a cluster study), ``make`` 
 ``make -n`` (``make test`` is what runs this very test), the ``coarsedrag`` commands for real
 on a synthetic snapshot and a real (smoke-sized) DPMFoam run put where the README's paths
 point. ``SNAPSHOT.h5`` (the README's placeholder) is that snapshot. Snakemake's ``--report``
-needs a finished run: the smoke scene is run first and the command given its configfile."""
+needs a finished run: the smoke scene's (conftest's ``smoke_project``, shared with
+test_workflow) and the command is given its configfile."""
 
 from __future__ import annotations
 
@@ -17,7 +18,7 @@ import pytest
 
 from coarsedrag import runner, snapshot
 
-from .conftest import needs_openfoam, random_snapshot, smoke_template
+from .conftest import PROJECT_FILES, needs_openfoam, random_snapshot, smoke_template
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -44,7 +45,7 @@ def workdir(tmp_path_factory):
     """A directory that looks like the project root after `make run`: the project's files
     linked in, the demo's snapshot path holding a snapshot, its run path a real run."""
     d = tmp_path_factory.mktemp("readme")
-    for name in (".venv", "Snakefile", "rules", "scripts", "envs", "profiles", "config", "src"):
+    for name in PROJECT_FILES:
         (d / name).symlink_to(ROOT / name)
     snap = random_snapshot(seed=1, shape=(8, 8, 16), n=1000)  # the demo's grid
     snapshot.write(d / "results/demo/snapshots/d75_phi0.100/003.h5", snap)
@@ -55,19 +56,18 @@ def workdir(tmp_path_factory):
 @needs_openfoam
 @pytest.mark.solver
 @pytest.mark.parametrize("command", readme_commands())
-def test_every_readme_command_runs_as_printed(command, workdir, tmp_path):
+def test_every_readme_command_runs_as_printed(command, workdir, tmp_path, request):
     args = shlex.split(command)
     env = {**os.environ, "WM_PROJECT_DIR": "/usr/share/openfoam"}
     if args[0] == "make":
         r = subprocess.run(["make", "-n", *args[1:]], cwd=ROOT, capture_output=True, text=True)
     else:
-        if "--report" in args:  # a report needs a finished run: the smoke scene's, made here
-            smoke = ["--configfile", "config/scenes/smoke.yaml"]
-            done = subprocess.run(
-                [args[0], "-c2", *smoke], cwd=workdir, capture_output=True, text=True, env=env
-            )
+        if "--report" in args:  # a report needs a finished run: the smoke scene's
+            workdir, done = request.getfixturevalue("smoke_project")
             assert done.returncode == 0, done.stderr[-1500:]
-            args += smoke
+            args += ["--configfile", "config/scenes/smoke.yaml"]
+            report = workdir / args[args.index("--report") + 1]
+            report.parent.mkdir(parents=True, exist_ok=True)  # results/demo/ after `make run`
         elif args[0].endswith("snakemake"):
             args.append("-n")
         if "balance" in args and not (workdir / args[-1]).exists():
@@ -78,6 +78,8 @@ def test_every_readme_command_runs_as_printed(command, workdir, tmp_path):
             runner.run_case(tmpl, workdir / args[-1], tmp_path / "log.txt")
         r = subprocess.run(args, cwd=workdir, capture_output=True, text=True, env=env, timeout=600)
     assert r.returncode == 0, (command, r.stdout[-1500:], r.stderr[-1500:])
+    if "--report" in args:
+        assert (workdir / args[args.index("--report") + 1]).stat().st_size > 100_000
 
 
 def _readme_text() -> str:

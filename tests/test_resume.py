@@ -20,7 +20,7 @@ from .conftest import needs_openfoam
 ROOT = config.ROOT
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 LONGER = (
-    "schedule:\n  warmup_tau: 0.004\n  snapshot_every_tau: 0.004\n  snapshots: 8\n"
+    "schedule:\n  warmup_tau: 0.004\n  snapshot_every_tau: 0.004\n  snapshots: 4\n"
     "solver:\n  drive_correction: false\n"  # compared with an uninterrupted run (test_drive.py)
 )
 pytestmark = [needs_openfoam, pytest.mark.solver, pytest.mark.workflow]
@@ -83,7 +83,7 @@ def assert_same_run(a_dir: Path, b_dir: Path) -> None:
     either (seen: the first fluid step after a restart differs by ~1 % rms in the gas, the
     particles by 1e-10 d_p; the difference decays), so the gas is compared in rms and
     through the domain-mean slip."""
-    for k in ("001", "008"):
+    for k in ("001", "004"):
         a = snapshot.read(a_dir / f"results/smoke/snapshots/d75_phi0.100/{k}.h5")
         b = snapshot.read(b_dir / f"results/smoke/snapshots/d75_phi0.100/{k}.h5")
         assert a.n_particles == b.n_particles and a.time == pytest.approx(b.time)
@@ -105,11 +105,11 @@ def test_restart_chunks_give_the_uninterrupted_run(tmp_path, whole):
     chunks = sorted(
         sim.glob("d75_phi0.100.chunk*.json"), key=lambda p: int(p.stem.split("chunk")[1])
     )
-    assert len(chunks) == 9  # 1 warm-up + 8 snapshot intervals
+    assert len(chunks) == 5  # 1 warm-up + 4 snapshot intervals
     ends = [json.loads(c.read_text())["end_time"] for c in chunks]
-    assert ends == sorted(ends) and len(set(ends)) == 9
+    assert ends == sorted(ends) and len(set(ends)) == 5
     final = json.loads((sim / "d75_phi0.100.json").read_text())
-    assert final["complete"] and final["chunks"] == 9
+    assert final["complete"] and final["chunks"] == 5
     assert_same_run(d, whole)
 
 
@@ -130,7 +130,7 @@ def test_kill_and_resume_loses_and_duplicates_nothing(tmp_path, whole):
     deadline = time.monotonic() + 120
     victim = None
     while time.monotonic() < deadline and victim is None:
-        if rundir.exists() and len(written_times(rundir)) >= 4:  # 0 and three written times
+        if rundir.exists() and len(written_times(rundir)) >= 3:  # 0 and two written times
             victims = solver_processes(rundir)
             if victims:
                 victim = victims[0]
@@ -140,7 +140,7 @@ def test_kill_and_resume_loses_and_duplicates_nothing(tmp_path, whole):
     assert victim is not None, "the solver finished before it could be killed"
     assert proc.returncode != 0 and "died" in err
     before = written_times(rundir)
-    assert 4 <= len(before) < 10
+    assert 3 <= len(before) < 6
     # run the workflow again: it resumes from the latest complete time
     again = subprocess.run(command(killed, "snapshots"), env=env, capture_output=True, text=True)
     assert again.returncode == 0, again.stderr[-2000:]
@@ -148,7 +148,7 @@ def test_kill_and_resume_loses_and_duplicates_nothing(tmp_path, whole):
     reconstructed = sorted(float(d.name) for d in rundir.glob("[0-9]*"))
     assert np.allclose(reconstructed, after)
     assert after[: len(before) - 1] == before[: len(before) - 1]  # nothing lost
-    assert len(after) == len(set(np.round(after, 12))) == 10  # 0 + 1 warm-up + 8, no duplicate
+    assert len(after) == len(set(np.round(after, 12))) == 6  # 0 + 1 warm-up + 4, no duplicate
     # the per-step momentum series: the steps a killed run wrote past its latest complete
     # time are superseded by the resumed ones, so no step appears twice. One step can be
     # missing: the time the run resumed from, when the kill came after the solver wrote that

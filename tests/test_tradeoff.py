@@ -185,6 +185,9 @@ schedule:
   snapshots: 3
 analysis:
   min_bin_count: 1  # the demo box has too few independent filter volumes for the default
+tradeoff:
+  knobs:
+    cell_factor: null  # DEM on coarser cells: its collision search cost as much as the rest
 """
 
 
@@ -192,7 +195,11 @@ analysis:
 @pytest.mark.solver
 @pytest.mark.workflow
 def test_tradeoff_target_on_the_demo_box(tmp_path):
-    """The demo box (24 x 24 x 48 d_p, 2 ranks) on a short schedule, every knob, for real."""
+    """The demo box (24 x 24 x 48 d_p, 2 ranks) on a short schedule, every knob for real but
+    the coarser grid: its DEM run took 85 s of the test's 245 (the collision search on cells
+    holding ~2.4x the particles); the small box exercises the same path (a variant with its
+    own geometry and fewer filter widths, kappa n/a), and the coarse grid's derived
+    configuration is checked for every scene in test_derived_variants_are_valid_for_every_scene."""
     (tmp_path / "ci.yaml").write_text(CI_SCENE)
     r = subprocess.run(
         [
@@ -218,7 +225,6 @@ def test_tradeoff_target_on_the_demo_box(tmp_path):
         "mppic",
         "soft",
         "small_box",
-        "coarse_grid",
         "few_snapshots",
         "seeds",
         "recomputed",
@@ -232,10 +238,11 @@ def test_tradeoff_target_on_the_demo_box(tmp_path):
     assert table.loc["seeds", "post_cpu_s"] < ref["post_cpu_s"]
     assert table.loc["seeds", "solver_cpu_s"] == ref["solver_cpu_s"]  # reuses the snapshots
     # every variant's curves are comparable with the reference's; kappa where it has three
-    # filter widths (the small box and the coarse grid keep two: their kappa is n/a)
+    # filter widths (the small box keeps two: its kappa is n/a)
     assert np.isfinite(table["width_curve_error_in_ref_halfwidths"]).all()
     assert (table["width_curve_points"] > 0).all()
-    with_kappa = table.drop(index=["small_box", "coarse_grid"])
+    assert np.isnan(table.loc["small_box", "kappa_error_in_ref_halfwidths"])
+    with_kappa = table.drop(index=["small_box"])
     assert np.isfinite(with_kappa["kappa_error_in_ref_halfwidths"]).all()
     assert (out / "tradeoff.png").stat().st_size > 10_000
     html = (out / "tradeoff.html").read_text()

@@ -120,9 +120,10 @@ def test_bad_config_lists_every_problem_and_runs_nothing(tmp_path):
 
 
 @needs_openfoam
-def test_smoke_scene_end_to_end(tmp_path):
-    """Real DPMFoam run -> snapshots -> Eulerian and Lagrangian corrections -> figures -> report."""
-    r = snakemake(tmp_path, "--configfile", str(ROOT / "config/scenes/smoke.yaml"), "-c2")
+def test_smoke_scene_end_to_end(smoke_project):
+    """Real DPMFoam run -> snapshots -> Eulerian and Lagrangian corrections -> figures -> report
+    (the run is conftest's smoke_project: the README's command in a copy of the project)."""
+    tmp_path, r = smoke_project
     assert r.returncode == 0, r.stderr[-3000:]
     res = tmp_path / "results" / "smoke"
     cfg = config.validate(config.load("smoke"))
