@@ -52,6 +52,18 @@ def test_a_null_knob_is_off():
         config.validate(cfg)
 
 
+def test_the_reuse_overlay_keeps_only_the_knobs_that_reuse_the_snapshots():
+    """bench/tradeoff-reuse-knobs.yaml on `clusters` (hours per solver run): no variant runs
+    the solver again."""
+    base = config.load("clusters")
+    cfg = config.validate(
+        config.merge(base, config.load_yaml(ROOT / "bench" / "tradeoff-reuse-knobs.yaml"))
+    )
+    kinds = tradeoff.variants(cfg)
+    assert kinds == {"few_snapshots": "subset", "seeds": "filter", "recomputed": "filter"}
+    assert "run" in tradeoff.variants(config.validate(base)).values()  # on without it
+
+
 def test_kinds_and_bad_variants():
     assert tradeoff.kind_of({"analysis": {"mapping": "trilinear"}}) == "filter"
     assert tradeoff.kind_of({"schedule": {"snapshots": 2}}) == "subset"
