@@ -79,6 +79,11 @@ def _run(*args: str) -> str:
         ("grid_dependence.py", [], "grid_dependence.txt"),
         # the grid controls' files sit beside these scripts' inputs: neither takes them up
         ("psolid_controls.py", [], "psolid_controls.txt"),
+        (
+            "tradeoff_kappa.py",
+            ["--from-copies", "bench/figures/clusters_tradeoff"],
+            "clusters_tradeoff.txt",
+        ),
     ],
 )
 def test_the_committed_printout_is_what_the_script_prints(script, args, printout):
@@ -338,3 +343,30 @@ def test_machine_monitor_record_stops_without_a_solver_and_keeps_what_exists(tmp
     with pytest.raises(SystemExit, match="exists"):
         mod.record(tmp_path, out, every=0.01, max_hours=0.01)
     assert len(mod.read(out)) == 3
+
+
+def test_tradeoff_kappa_sets_each_method_beside_the_reference(tmp_path):
+    """Per method and n_p: the variant's kappa minus the reference's, the bins of each, and
+    no interval said as such (fitting.Interval below its degrees of freedom)."""
+    mod = bench_script("tradeoff_kappa")
+    cols = "method,form,baseline_divided,n_p,kappa,kappa_lo,kappa_hi,n_bins\n"
+    (tmp_path / "reference_kappa.csv").write_text(
+        cols + "eulerian,B,False,1,3.0,2.9,3.1,8\neulerian,B,True,1,9.0,8.0,10.0,8\n"
+        "eulerian,A,False,1,7.0,6.0,8.0,8\n"
+    )
+    (tmp_path / "few_kappa.csv").write_text(cols + "eulerian,B,False,1,2.5,,,6\n")
+    row = (
+        "setting,knob,status,cost_ratio,kappa_abs_error,kappa_error_in_ref_halfwidths,"
+        "curve_rms_error,curve_error_in_ref_halfwidths,curve_bins,width_curve_rms_error,"
+        "width_curve_error_in_ref_halfwidths,width_curve_points\n"
+        "reference,reference scene,ok,1,0,0,0,0,3,0,0,9\n"
+        "few,schedule.snapshots = 5,ok,0.9,0.5,5,0.1,1,2,0.1,1,8\n"
+    )
+    (tmp_path / "tradeoff.csv").write_text(row)
+    text = mod.show(tmp_path)
+    assert "eulerian n_p=1: kappa 3.000 [2.900, 3.100] from 8 bins\n" in text
+    assert (
+        "eulerian n_p=1: kappa 2.500 (no interval: too few independent snapshots) from 6 "
+        "bins; against the reference -0.500 (reference from 8 bins)"
+    ) in text
+    assert "9.0" not in text and "7.0" not in text  # model B, not divided, only

@@ -1,0 +1,105 @@
+"""The tradeoff of a scene, per method: each setting's kappa (model B, not divided by the
+baseline) per method and parcel size with its 95 % interval and the number of reliable bins
+it was fitted to, beside the setting's row of ``tradeoff.csv`` (the worst kappa error, the
+curve errors). The tradeoff's own table gives only the worst kappa over the methods; this
+says which method it was and whether the variant fitted kappa to the same bins.
+
+    .venv/bin/python bench/tradeoff_kappa.py results/<scene> --copy DIR
+    .venv/bin/python bench/tradeoff_kappa.py --from-copies DIR
+
+``--copy`` keeps ``tradeoff.csv|png`` and ``<setting>_kappa.csv`` (the reference's and each
+variant's ``analysis/kappa.csv``) in DIR and prints from them; ``--from-copies`` prints from
+such a copy (committed: ``bench/figures/clusters_tradeoff/``, printout
+``bench/figures/clusters_tradeoff.txt``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+FORM = "B"
+
+
+def copy(results: Path, out: Path) -> None:
+    """The tradeoff table, its figure and every setting's kappa table into ``out``."""
+    trade = results / "tradeoff"
+    if not (trade / "tradeoff.csv").exists():
+        raise SystemExit(f"{trade / 'tradeoff.csv'}: no tradeoff table (run `snakemake tradeoff`)")
+    out.mkdir(parents=True, exist_ok=True)
+    for name in ("tradeoff.csv", "tradeoff.png"):
+        shutil.copy(trade / name, out / name)
+    shutil.copy(results / "analysis" / "kappa.csv", out / "reference_kappa.csv")
+    table = pd.read_csv(trade / "tradeoff.csv")
+    for setting in table["setting"]:
+        if setting == "reference":
+            continue
+        src = trade / setting / "analysis" / "kappa.csv"
+        if src.exists():
+            shutil.copy(src, out / f"{setting}_kappa.csv")
+
+
+def kappa_rows(path: Path) -> pd.DataFrame:
+    """Model-B, not baseline-divided kappa per (method, n_p) of one setting."""
+    try:
+        k = pd.read_csv(path)
+    except (FileNotFoundError, pd.errors.EmptyDataError):
+        return pd.DataFrame(columns=["method", "n_p", "kappa", "kappa_lo", "kappa_hi", "n_bins"])
+    k = k[(k["form"] == FORM) & ~k["baseline_divided"].astype(bool)]
+    return k[["method", "n_p", "kappa", "kappa_lo", "kappa_hi", "n_bins"]]
+
+
+def show(copies: Path) -> str:
+    table = pd.read_csv(copies / "tradeoff.csv")
+    ref = kappa_rows(copies / "reference_kappa.csv").set_index(["method", "n_p"])
+    lines = [f"# {copies}: kappa (model {FORM}, not baseline-divided) per method and n_p"]
+    for row in table.itertuples():
+        lines.append(
+            f"{row.setting} ({row.knob}): status {row.status}, CPU vs reference "
+            f"{row.cost_ratio:.3g}; worst |dkappa| {row.kappa_abs_error:.3g} "
+            f"({row.kappa_error_in_ref_halfwidths:.3g} ref. half-widths); Delta_f -> inf curve "
+            f"rms {row.curve_rms_error:.3g} ({row.curve_error_in_ref_halfwidths:.3g}, "
+            f"{row.curve_bins} bins); width curves rms {row.width_curve_rms_error:.3g} "
+            f"({row.width_curve_error_in_ref_halfwidths:.3g}, {row.width_curve_points} points)"
+        )
+        name = "reference" if row.setting == "reference" else row.setting
+        k = kappa_rows(copies / f"{name}_kappa.csv")
+        for r in k.itertuples():
+            if np.isfinite(r.kappa_lo) and np.isfinite(r.kappa_hi):
+                interval = f"[{r.kappa_lo:.3f}, {r.kappa_hi:.3f}]"
+            else:  # fitting.Interval: too few effectively independent snapshots
+                interval = "(no interval: too few independent snapshots)"
+            text = f"  {r.method} n_p={r.n_p}: kappa {r.kappa:.3f} {interval} from {r.n_bins} bins"
+            if row.setting != "reference" and (r.method, r.n_p) in ref.index:
+                base = ref.loc[(r.method, r.n_p)]
+                text += (
+                    f"; against the reference {r.kappa - base['kappa']:+.3f} "
+                    f"(reference from {int(base['n_bins'])} bins)"
+                )
+            lines.append(text)
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("results", nargs="?", type=Path, help="results/<scene> (with --copy)")
+    ap.add_argument("--copy", type=Path, help="keep the tables here, then print from them")
+    ap.add_argument("--from-copies", type=Path, help="print from a copy made by --copy")
+    args = ap.parse_args(argv)
+    if args.from_copies:
+        where = args.from_copies
+    elif args.results and args.copy:
+        copy(args.results, args.copy)
+        where = args.copy
+    else:
+        ap.error("give results/<scene> --copy DIR, or --from-copies DIR")
+    print(show(where), end="")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
