@@ -5,7 +5,8 @@ machine itself is at fixed work, set against the solver's wall seconds per step.
     .venv/bin/python bench/machine_monitor.py summary OUT.tsv
 
 ``record`` samples every ``--every`` seconds until no solver (MPPICFoam/DPMFoam) has run in
-RUNDIR for three samples in a row (the ranks are the solver processes working there): the
+RUNDIR for three samples in a row, so a run stopped between legs ends the record too (its last
+line and stdout say why it ended; the ranks are the solver processes working there): the
 whole machine's CPU shares from ``/proc/stat`` over the interval (user, system, iowait,
 steal: the hypervisor's time taken from this guest), the load, the
 solver ranks' resident memory, minor page faults and involuntary context switches per second
@@ -105,6 +106,8 @@ def latest_leg(rundir: Path) -> tuple[str, int, float]:
     return legs[-1].parent.name, len(rows), (float(rows[-1][2]) if rows else 0.0)
 
 
+# the record ends after this many samples in a row with no solver rank in RUNDIR
+IDLE_SAMPLES = 3
 # an interval's compute probe above this many times the record's median counts as slow
 SLOW = 1.2
 _ARRAY = np.ones(8 * 1024 * 1024)  # 64 MiB of float64
@@ -137,6 +140,7 @@ def record(rundir: Path, out: Path, every: float, max_hours: float) -> None:
     prev_t = time.time()
     idle = 0
     t_end = prev_t + 3600.0 * max_hours
+    why = f"--max-hours {max_hours:g} reached"
     while time.time() < t_end:
         time.sleep(every)
         now = time.time()
@@ -171,8 +175,16 @@ def record(rundir: Path, out: Path, every: float, max_hours: float) -> None:
             f.write("\t".join(row) + "\n")
         prev_cpu, prev_proc, prev_t = cpu, procs, now
         idle = 0 if procs else idle + 1
-        if idle >= 3:
+        if idle >= IDLE_SAMPLES:
+            why = (
+                f"no solver running in {rundir} for {IDLE_SAMPLES} samples in a row (the run "
+                "ended, or was stopped)"
+            )
             break
+    # why the record ended, in the record and on stdout (a stopped run ends it by design)
+    with out.open("a") as f:
+        f.write(f"# stopped: {why}\n")
+    print(f"machine_monitor: {out}: stopped: {why}", flush=True)
 
 
 def read(path: Path) -> list[dict[str, str]]:

@@ -332,13 +332,16 @@ def test_machine_monitor_summary_sets_wall_per_step_beside_the_probes(tmp_path):
         mod.read(bad)
 
 
-def test_machine_monitor_record_stops_without_a_solver_and_keeps_what_exists(tmp_path):
+def test_machine_monitor_record_stops_without_a_solver_and_keeps_what_exists(tmp_path, capsys):
     mod = bench_script("machine_monitor")
     out = tmp_path / "rec.tsv"
     mod.record(tmp_path, out, every=0.01, max_hours=0.01)
     rows = mod.read(out)
-    # no solver ran: three idle samples, then it stops; the probes were timed
+    # no solver ran: three idle samples, then it stops, saying why; the probes were timed
     assert len(rows) == 3 and all(r["ranks"] == "0" and r["leg"] == "-" for r in rows)
+    said = f"stopped: no solver running in {tmp_path} for 3 samples in a row"
+    assert out.read_text().splitlines()[-1].startswith(f"# {said}")
+    assert said in capsys.readouterr().out
     assert all(float(r["probe_compute_ms"]) > 0 and float(r["probe_memory_ms"]) > 0 for r in rows)
     with pytest.raises(SystemExit, match="exists"):
         mod.record(tmp_path, out, every=0.01, max_hours=0.01)
