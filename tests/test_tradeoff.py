@@ -64,6 +64,27 @@ def test_the_reuse_overlay_keeps_only_the_knobs_that_reuse_the_snapshots():
     assert "run" in tradeoff.variants(config.validate(base)).values()  # on without it
 
 
+def test_a_resumed_reference_costs_what_its_step_record_says(tmp_path):
+    """A run resumed by a later invocation keeps only no-op benchmarks for the chunks it had
+    done: the solver's CPU is then its per-step record's (every leg, the master's clock x the
+    ranks); where the benchmarks hold more (start-up, decomposition), theirs."""
+    run = tmp_path / "runs" / "d50_phi0.100"
+    steps = run / "postProcessing" / "coarsedrag.steps"
+    for start, rows in (("0", "0.1 10 11 1 0.1\n0.2 30 31 1 0.1\n"), ("0.2", "0.3 5 5 1 0.1\n")):
+        (steps / start).mkdir(parents=True)
+        (steps / start / "steps.dat").write_text("# Time ExecutionTime ClockTime n Co\n" + rows)
+    for k in (0, 1):
+        (run / f"processor{k}").mkdir()
+    noop = tmp_path / "chunk1.tsv"
+    noop.write_text("s\tcpu_time\n2.1\t1.9\n")
+    assert tradeoff.recorded_cpu_seconds([run]) == pytest.approx(2 * (30 + 5))
+    assert tradeoff.solver_cpu_seconds([noop], [run]) == pytest.approx(70.0)
+    whole = tmp_path / "whole.tsv"
+    whole.write_text("s\tcpu_time\n40\t75.5\n")
+    assert tradeoff.solver_cpu_seconds([whole], [run]) == pytest.approx(75.5)
+    assert tradeoff.solver_cpu_seconds([whole], [tmp_path / "never_run"]) == pytest.approx(75.5)
+
+
 def test_kinds_and_bad_variants():
     assert tradeoff.kind_of({"analysis": {"mapping": "trilinear"}}) == "filter"
     assert tradeoff.kind_of({"schedule": {"snapshots": 2}}) == "subset"

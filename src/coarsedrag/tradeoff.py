@@ -259,6 +259,36 @@ def cpu_seconds(paths: Sequence[Path | str]) -> float:
     return total
 
 
+def recorded_cpu_seconds(rundirs: Sequence[Path | str]) -> float:
+    """CPU-seconds of the solver in the runs' own per-step records (every leg since t = 0:
+    the master rank's ExecutionTime x the ranks, ``processor*`` directories counted; 0 for a
+    run without a record). A run resumed by a later workflow invocation keeps, per restart
+    chunk, only its last job's benchmark file (a no-op of seconds for a chunk that was already
+    complete); its record still holds every leg."""
+    from . import cost
+    from .runner import STEPS
+
+    total = 0.0
+    for rundir in map(Path, rundirs):
+        files = sorted((rundir / "postProcessing" / STEPS).glob("*/steps.dat"))
+        if not files:
+            continue
+        try:
+            rec = cost.read_steps(files)
+        except ValueError:  # only headers: no step recorded
+            continue
+        total += rec.cpu_s * max(1, len(list(rundir.glob("processor[0-9]*"))))
+    return total
+
+
+def solver_cpu_seconds(benchmarks: Sequence[Path | str], rundirs: Sequence[Path | str]) -> float:
+    """The solver's CPU-seconds of a run: its benchmark files', or its per-step records'
+    where they hold more (a run resumed over several invocations: see
+    :func:`recorded_cpu_seconds`). The benchmarks also count the case's decomposition,
+    reconstruction and MPI start-up, which the record leaves out."""
+    return max(cpu_seconds(benchmarks), recorded_cpu_seconds(rundirs))
+
+
 def _kappa_errors(ref: pd.DataFrame, var: pd.DataFrame) -> tuple[float, float]:
     """(max |dkappa|, max |dkappa| / reference half-width) over shared (method, n_p)."""
     keys = ["method", "direction", "n_p"]
@@ -559,7 +589,10 @@ def compare_stage(inputs: Any, cfg: Mapping[str, Any], outputs: Any) -> pd.DataF
 
     kinds = variants(cfg)
     overrides = all_variants(cfg)
-    gen, run = cpu_seconds(inputs.ref_generate), cpu_seconds(inputs.ref_run)
+    results = Path("results") / str(cfg["scene"])
+    cases = [case.name for case in config.cases(cfg)]
+    gen = cpu_seconds(inputs.ref_generate)
+    run = solver_cpu_seconds(inputs.ref_run, [results / "runs" / c for c in cases])
     convert, filt = list(inputs.ref_convert), list(inputs.ref_filter)
     costs = {"reference": (gen + run + cpu_seconds(convert), cpu_seconds(filt))}
     from .cases.plan import plan_case
@@ -569,7 +602,9 @@ def compare_stage(inputs: Any, cfg: Mapping[str, Any], outputs: Any) -> pd.DataF
     for name, kind in kinds.items():
         post = cpu_seconds([inputs[f"filter_{name}"]])
         if kind == "run":
-            costs[name] = (cpu_seconds([inputs[f"run_{name}"]]), post)
+            vcases = config.cases(variant_config(cfg, name))
+            runs = [results / "tradeoff" / name / "runs" / c.name for c in vcases]
+            costs[name] = (solver_cpu_seconds([inputs[f"run_{name}"]], runs), post)
         elif kind == "filter":
             costs[name] = (costs["reference"][0], post)
         else:
