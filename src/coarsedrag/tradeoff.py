@@ -520,9 +520,14 @@ def plot(table: pd.DataFrame, out: Path) -> Path:
     ax.axhline(1.0, color="k", lw=0.8, ls="--")
     ax.set_xscale("log")
     lo, hi = ax.get_xlim()
-    hi *= 2.0  # room for the labels of the costliest points
+    # room for the labels of the costliest points: a fifth of the span in decades, from a
+    # factor 1.15 (settings that all cost about the reference's) to 2 (a span of decades)
+    hi *= min(2.0, max(1.15, (hi / lo) ** 0.2))
     ax.set_xlim(lo, hi)
-    ticks = [t for t in (0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10, 20) if lo <= t <= hi]
+    candidates = (0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10, 20)
+    if hi / lo < 3:  # a narrow span: finer ticks
+        candidates = (0.5, 0.6, 0.7, 0.8, 0.9, 1, 1.1, 1.2, 1.5, 2)
+    ticks = [t for t in candidates if lo <= t <= hi]
     ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
     ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.text(lo, 1.0, " reference 95 % half-width", va="bottom", ha="left", fontsize=8)
