@@ -140,7 +140,7 @@ def test_corners_run_clean_through_the_analysis(tmp_path, d_p, phi):
             cfg["schedule"][key] = float(cfg["schedule"][key]) * scale
         cfg = config.validate(cfg)
         p = plan.plan_case(case, cfg)
-        assert p.total_steps <= 1.5 * MAX_CORNER_STEPS and p.snapshot_times[0] > 0
+        assert p.total_steps <= MAX_CORNER_STEPS + 5 and p.snapshot_times[0] > 0  # 42 at 500 um
     x = stages.initial_positions(case, cfg, tmp_path / "packing")
     tmpl = dpmfoam.write_case(case, cfg, p, tmp_path / "tmpl", x)
     from coarsedrag import runner
