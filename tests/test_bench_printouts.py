@@ -68,6 +68,11 @@ def _run(*args: str) -> str:
             for leg in ("0.174", "0.127")
         ],
         ("restart_cost.py", ["show", "bench/figures/restart_cost_sort"], "restart_cost_sort.txt"),
+        (
+            "restart_cost.py",
+            ["show", "bench/figures/restart_cost_saturated"],
+            "restart_cost_saturated.txt",
+        ),
         *[
             (
                 "machine_monitor.py",
