@@ -73,6 +73,11 @@ def _run(*args: str) -> str:
             ["show", "bench/figures/restart_cost_saturated"],
             "restart_cost_saturated.txt",
         ),
+        (
+            "restart_cost.py",
+            ["show", "bench/figures/restart_cost_saturated_long"],
+            "restart_cost_saturated_long.txt",
+        ),
         *[
             (
                 "machine_monitor.py",
