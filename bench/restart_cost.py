@@ -9,7 +9,8 @@ leg-age effect from the physics (the same steps) and from the machine (the same 
     .venv/bin/python bench/restart_cost.py run RUNDIR WORKDIR --from-time T [--steps 660]
         [--env NAME=VALUE ...] [--tag -name]   (the solver's environment, e.g. its allocator)
         [--sort]   (each leg's start with its parcels in cell order: coarsedrag.cloud_order)
-    .venv/bin/python bench/restart_cost.py show RECORDS [--windows 6]
+    .venv/bin/python bench/restart_cost.py show RECORDS [--windows 6] [--scene SCENE]
+        (--scene: each record's core-s per step over the scene's cost model's)
     .venv/bin/python bench/restart_cost.py copy SCENE... --to DIR [--config FILE...]
         (with --config: one scene, the one those files make)
     .venv/bin/python bench/restart_cost.py workflow DIR
@@ -173,7 +174,19 @@ def per_step(files: list[Path]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.
     return tuple(np.concatenate(x) for x in (t, cpu, wall, co))  # type: ignore[return-value]
 
 
-def show(records: Path, windows: int) -> None:
+def model_core_s_per_step(scene: str) -> tuple[str, float]:
+    """(case, core-seconds per fluid step) of the cost model for ``scene``'s one case: the
+    estimate's core-seconds over its fluid steps (for MP-PIC, one particle step per fluid
+    step: the particle and the cell terms)."""
+    from coarsedrag import config, cost
+
+    cfg = config.validate(config.load(scene))
+    case = config.cases(cfg)[0]
+    est = cost.estimate_case(case, cfg)
+    return case.name, est.core_hours * 3600.0 / est.cfd_steps
+
+
+def show(records: Path, windows: int, scene: str | None = None) -> None:
     runs = sorted({p.name.split("_")[0] for p in records.glob("legs*_*.dat")})
     if not runs:
         raise SystemExit(f"{records}: no legs<N>_<leg>.dat record")
@@ -227,6 +240,15 @@ def show(records: Path, windows: int) -> None:
         "the others on 2): "
         + ", ".join(f"{n} {totals[n] * (1 if n.endswith('r1') else 2):.3f}" for n in totals)
     )
+    if scene:
+        case, model = model_core_s_per_step(scene)
+        print(
+            f"cost model ({scene}, {case}, without its safety factor): {model:.3f} core-s per "
+            "fluid step; measured / model: "
+            + ", ".join(
+                f"{n} {totals[n] * (1 if n.endswith('r1') else 2) / model:.2f}x" for n in totals
+            )
+        )
     if len(totals) > 1:
         names = sorted(totals)
         ref = totals[names[0]]
@@ -384,6 +406,7 @@ def main(argv: list[str] | None = None) -> int:
     s = sub.add_parser("show")
     s.add_argument("records", type=Path)
     s.add_argument("--windows", type=int, default=6)
+    s.add_argument("--scene", help="set the records beside this scene's cost model per step")
     c = sub.add_parser("copy")
     c.add_argument("scenes", nargs="+")
     c.add_argument("--to", type=Path, required=True)
@@ -402,7 +425,7 @@ def main(argv: list[str] | None = None) -> int:
     elif args.cmd == "workflow":
         workflow(args.copies)
     else:
-        show(args.records, args.windows)
+        show(args.records, args.windows, args.scene)
     return 0
 
 

@@ -66,8 +66,7 @@ def show(copies: Path) -> str:
             f"{row.curve_bins} bins); width curves rms {row.width_curve_rms_error:.3g} "
             f"({row.width_curve_error_in_ref_halfwidths:.3g}, {row.width_curve_points} points)"
         )
-        name = "reference" if row.setting == "reference" else row.setting
-        k = kappa_rows(copies / f"{name}_kappa.csv")
+        k = kappa_rows(copies / f"{row.setting}_kappa.csv")
         for r in k.itertuples():
             if np.isfinite(r.kappa_lo) and np.isfinite(r.kappa_hi):
                 interval = f"[{r.kappa_lo:.3f}, {r.kappa_hi:.3f}]"

@@ -70,12 +70,12 @@ def _run(*args: str) -> str:
         ("restart_cost.py", ["show", "bench/figures/restart_cost_sort"], "restart_cost_sort.txt"),
         (
             "restart_cost.py",
-            ["show", "bench/figures/restart_cost_saturated"],
+            ["show", "bench/figures/restart_cost_saturated", "--scene", "clusters"],
             "restart_cost_saturated.txt",
         ),
         (
             "restart_cost.py",
-            ["show", "bench/figures/restart_cost_saturated_long"],
+            ["show", "bench/figures/restart_cost_saturated_long", "--scene", "clusters"],
             "restart_cost_saturated_long.txt",
         ),
         *[
