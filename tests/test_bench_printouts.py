@@ -30,6 +30,11 @@ def _run(*args: str) -> str:
     [
         ("restart_cost.py", ["show", "bench/figures/restart_cost"], "restart_cost.txt"),
         (
+            "drag_transfer.py",
+            ["show", "bench/figures/drag_transfer_clusters.json"],
+            "drag_transfer_clusters.txt",
+        ),
+        (
             "restart_cost.py",
             ["show", "bench/figures/restart_cost_clustered"],
             "restart_cost_clustered.txt",

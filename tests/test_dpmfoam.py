@@ -6,7 +6,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from coarsedrag import config, packing, physics, runner, snapshot
+from coarsedrag import config, packing, physics, runner, snapshot, validation
 from coarsedrag.cases import dpmfoam, plan
 from coarsedrag.readers import openfoam
 
@@ -237,6 +237,59 @@ def test_mppic_variant_runs_from_the_same_generator(tmp_path, smoke):
     assert series.t.size == p.snapshot_steps[-1]
     mass = physics.particle_mass(snap.d_p, snap.rho_p)
     assert series.particles[-1, 2] == pytest.approx(mass * snap.v[:, 2].sum(), rel=1e-6)
+    # the drag recomputed from the written state (the snapshot's f_drag) is what MPPICFoam
+    # transfers to the gas in the step that starts there (bench/drag_transfer.py: in a
+    # clustered state, not in the step that ended there)
+    found = validation.drag_against_transfer(
+        tmp_path / "run", p.snapshot_times[-1], tmp_path / "again", steps=1
+    )
+    assert found["application"] == "MPPICFoam" and len(found["rows"]) == 2
+    first = found["rows"][0]
+    assert first["time"] == pytest.approx(p.snapshot_times[-1])
+    assert first["next"]["total"] == pytest.approx(1.0, abs=0.01), first
+    assert first["next"]["clean_cells"] > 0 and first["next"]["per_cell_clean"] < 0.03, first
+    assert found["rows"][1]["next"] is None
+    with pytest.raises(FileExistsError, match="again: exists"):
+        validation.drag_against_transfer(tmp_path / "run", snap.time, tmp_path / "again")
+
+
+def test_mppic_packing_limiter_is_the_force_that_is_neither_drag_nor_gravity(tmp_path, smoke):
+    """The particles' momentum budget of MPPICFoam step by step (validation.momentum_budget):
+    without the packing model it closes to round-off (drag + gravity = dP_p/dt, each from the
+    solver's own output); the implicit packing model conserves the cloud's momentum with its
+    limiter off (the stress of a periodic box has no net force) and not with it on (it keeps
+    only the corrections that oppose the mean particle flux: in this start-up, +17 % of the
+    buoyant weight); the collision surrogates add next to nothing."""
+    cfg, case = smoke
+    cfg = config.validate({**cfg, "backend": "mppic", "solver": {**cfg["solver"], "tasks": 1}})
+    p = plan.plan_case(case, cfg)
+    x = packing.random_packing(case.n_particles, case.lengths, case.d_p, seed=1)
+    tmpl = dpmfoam.write_case(case, cfg, p, tmp_path / "tmpl", x, collisions=False)
+    assert "applyLimiting   yes" in (tmpl / "constant/kinematicCloudProperties").read_text()
+    runner.run_case(tmpl, tmp_path / "run", tmp_path / "log.txt")
+    t = p.snapshot_times[-1]
+    other = {}
+    for name, cloud in {
+        "none": {"packingModel": "none", "dampingModel": "none", "isotropyModel": "none"},
+        "no_limiting": {"applyLimiting": "no"},
+        "base": {},
+    }.items():
+        budget = validation.momentum_budget(tmp_path / "run", t, tmp_path / name, 6, 2, cloud)
+        assert len(budget["rows"]) == 2 and budget["cloud"] == cloud
+        other[name] = [r["other"] for r in budget["rows"]]
+        for r in budget["rows"]:
+            assert r["other"] == pytest.approx(r["particles_rate"] - r["drag"] + 1.0)
+    assert max(map(abs, other["none"])) < 1e-6, other
+    assert max(map(abs, other["no_limiting"])) < 0.02, other
+    assert min(other["base"]) > 0.1, other
+    # the option that switches it off
+    off = config.validate(
+        {**cfg, "solver": {**cfg["solver"], "mppic": {**cfg["solver"]["mppic"], "limiting": False}}}
+    )
+    d = dpmfoam.write_case(case, off, p, tmp_path / "off", x, collisions=False)
+    assert "applyLimiting   no" in (d / "constant/kinematicCloudProperties").read_text()
+    with pytest.raises(ValueError, match="0 entries 'noSuchEntry'"):
+        validation.run_on(tmp_path / "run", t, tmp_path / "bad", 2, cloud={"noSuchEntry": "x"})
 
 
 def test_a_graded_mesh_is_refused_by_name(tmp_path, smoke):

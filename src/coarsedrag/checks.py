@@ -149,8 +149,10 @@ def case_checks(
         )
     if snaps and snaps[0].backend == "MPPICFoam":
         msg += (
-            " (MP-PIC: its particle stress carries part of the weight where the suspension is "
-            "dense, so the drag alone need not; the mixture-momentum balance is the check)"
+            " (MP-PIC: with the packing model's limiter on, solver.mppic.limiting, part of the "
+            "weight is carried by a force that is neither drag nor gravity: the limiter changes "
+            "the cloud's momentum without passing it to the gas, bench/mppic_momentum.py; the "
+            "mixture-momentum balance is the check)"
         )
     rate, corrections, sentence = mixture_message(momentum)
     return CaseChecks(

@@ -51,7 +51,9 @@ def physics_summary(cfg: Mapping[str, Any]) -> list[str]:
         lines.append(
             "particles: MP-PIC parcels, no contacts: HarrisCrighton particle stress (pSolid "
             f"{mp['p_solid']:g} Pa, beta {mp['beta']:g}, packed at {mp['alpha_packed']:g}, eps "
-            f"{mp['eps']:g}); collision surrogates: damping {mp['damping']}, isotropy "
+            f"{mp['eps']:g}, implicit packing model, limiter "
+            f"{'on' if mp.get('limiting', True) else 'off'}); collision surrogates: damping "
+            f"{mp['damping']}, isotropy "
             f"{mp['isotropy']} (restitution {m['restitution']} in their time scales); no "
             "friction, no rotation"
         )

@@ -10,6 +10,8 @@ read one and the same measurement.
 from __future__ import annotations
 
 import re
+import shutil
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -210,3 +212,171 @@ def initial_slip(work: Path, cell_dp: int) -> dict[str, Any]:
         ],
         "drag_over_weight": [float(v) for v in checks.case_checks(snaps, "cell").drag_over_weight],
     }
+
+
+def step_length(case: Path, time: float) -> float:
+    """The length of the step that ended at the written ``time`` (its ``uniform/time``
+    deltaT: with an adjustable step, not the plan's)."""
+    tdir = openfoam.nearest_time(Path(case), time, 1e-9 * max(abs(time), 1.0))
+    text = (tdir / "uniform" / "time").read_text()
+    found = re.search(r"(?m)^\s*deltaT\s+([^;\s]+)\s*;", text)
+    if found is None:
+        raise openfoam.FoamReadError(f"{tdir}/uniform/time: no deltaT entry")
+    return float(found.group(1))
+
+
+def run_on(
+    rundir: Path,
+    time: float,
+    work: Path,
+    steps: int,
+    every: int = 1,
+    cloud: Mapping[str, str] | None = None,
+) -> tuple[dict[str, object], list[float]]:
+    """A copy of ``rundir``'s reconstructed write at ``time`` in ``work``, run on one rank for
+    ``steps`` fixed steps of the length of the step that ended there, writing every
+    ``every`` steps and keeping the per-step momentum series (``openfoam.momentum_series``).
+    ``cloud``: kinematicCloudProperties entries set to other values (e.g. ``applyLimiting``:
+    ``no``), each of which must occur exactly once. Returns the case metadata and the
+    written times from the start on."""
+    rundir, work = Path(rundir), Path(work)
+    meta = openfoam.case_metadata(rundir)
+    start = openfoam.nearest_time(rundir, time, 0.5 * float(meta["dt"]))  # type: ignore[arg-type]
+    if not (start / "lagrangian").is_dir():
+        raise openfoam.FoamReadError(f"{start}: no cloud written (reconstruct it first)")
+    if work.exists():
+        raise FileExistsError(f"{work}: exists; a run on from a write goes into a fresh copy")
+    work.mkdir(parents=True)
+    for name in ("constant", "system"):
+        shutil.copytree(rundir / name, work / name)
+    for name in ("coarsedrag.json", drive.DRIVE_LOG):
+        if (rundir / name).exists():
+            shutil.copy2(rundir / name, work / name)
+    shutil.copytree(start, work / start.name)
+    props = work / "constant" / f"{dpmfoam.CLOUD}Properties"
+    for key, value in (cloud or {}).items():
+        text = props.read_text()
+        text, n = re.subn(rf"(?m)^(\s*){re.escape(key)}\s+[^;]+;", rf"\g<1>{key} {value};", text)
+        if n != 1:
+            raise ValueError(f"{props}: {n} entries {key!r}, not one, to set to {value!r}")
+        props.write_text(text)
+    t0 = float(start.name)
+    dt = step_length(rundir, t0)
+    control = work / "system" / "controlDict"
+    runner._set_entry(control, "startFrom", "latestTime")
+    runner._set_entry(control, "writeControl", "timeStep")
+    runner._set_write_interval(control, every)
+    runner._set_entry(control, "adjustTimeStep", "no")
+    runner._set_entry(control, "deltaT", repr(dt))
+    end = t0 + steps * dt  # OpenFOAM stops within half a step of it
+    runner._set_end_time(control, end)
+    with open(work / "log.txt", "w") as log:
+        runner._stream(
+            [str(meta["application"])], work, log, end, log,
+            series=runner._series_file(work, t0),
+        )  # fmt: skip
+    times = [t for t, _ in openfoam.time_directories(work) if t >= t0 - 0.5 * dt]
+    if len(times) != steps // every + 1:
+        raise runner.SolverError(
+            f"{work}: {len(times) - 1} writes after the start, not {steps // every}"
+        )
+    return meta, times
+
+
+def _drag_match(s, drag: np.ndarray, transfer: np.ndarray, dt: float) -> dict[str, Any]:
+    every, clean, n_clean = per_cell_mismatch(s, drag, transfer, dt)
+    return {
+        "total": float(drag.sum() / transfer.sum()),
+        "per_cell_every": every,
+        "per_cell_clean": clean,
+        "clean_cells": n_clean,
+    }
+
+
+def drag_against_transfer(rundir: Path, time: float, work: Path, steps: int = 2) -> dict[str, Any]:
+    """The drag recomputed from written states (``checks.solver_drag``: what conversion stores
+    as ``particles/f_drag``) against the momentum the solver gave the gas
+    (``kinematicCloud:UTrans``), in the step that *ended* at each state and in the step that
+    *started* from it (:func:`run_on`: ``steps`` steps from ``rundir``'s write at ``time``,
+    writing every step).
+
+    A written state is the end of one step and the start of the next. MPPICFoam changes the
+    parcels' velocities after the drag each step (its damping, packing and isotropy models),
+    so its written state sets the drag of the step that starts there, not of the one that
+    ended there; DPMFoam's parcels change only through their forces and collisions. Returns
+    the case, the start and one row per written time: its step length, ``ending`` (the step
+    that ended there: total ratio, per-cell rms over every cell and over the cells no
+    particle can have entered or left, as :func:`per_cell_mismatch`) and ``next`` (the step
+    that starts there; None for the last)."""
+    meta, times = run_on(rundir, time, work, steps)
+    rows = []
+    for k, t in enumerate(times):
+        dt = step_length(work, t)
+        s = openfoam.read_snapshot(work, t, tolerance=0.25 * dt)
+        drag = checks.solver_drag(s, str(meta.get("interpolation", "cell")))[:, 2]
+        row: dict[str, Any] = {"time": t, "dt": dt, "next": None}
+        ending = -openfoam.read_momentum_transfer(work, t)[..., 2] / dt
+        row["ending"] = _drag_match(s, drag, ending, dt)
+        if k + 1 < len(times):
+            dt_next = step_length(work, times[k + 1])
+            following = -openfoam.read_momentum_transfer(work, times[k + 1])[..., 2] / dt_next
+            row["next"] = _drag_match(s, drag, following, dt_next)
+        rows.append(row)
+    return {"case": str(rundir), "application": str(meta["application"]), "start": times[0],
+            "rows": rows}  # fmt: skip
+
+
+def momentum_budget(
+    rundir: Path,
+    time: float,
+    work: Path,
+    steps: int = 40,
+    every: int = 5,
+    cloud: Mapping[str, str] | None = None,
+) -> dict[str, Any]:
+    """Where the particles' weight goes, step by step (:func:`run_on`, ``cloud`` settings
+    changed). At every written step k, in units of the solids' buoyant weight W_b: the drag
+    the cloud transferred in that step (UTrans / dt: what the particles received from the
+    gas), the particles' momentum change over the step (the cloud's per-step series), and
+    from them the rest of the force on the particles, ``other`` = dP_p/dt - drag + 1 (in a
+    periodic box nothing but drag and gravity should act on the particles as a whole, so
+    this is the net of MPPICFoam's packing, damping and isotropy steps, which change the
+    parcels' velocities without passing momentum to the gas); and, from the gas's own
+    momentum balance, the drag the gas received, ``gas_received`` = (rho_g |jump| A - rho_g
+    alpha_g g V - dP_g/dt) / W_b (the gas carries the whole mean pressure gradient: model B)."""
+    meta, times = run_on(rundir, time, work, steps, every, cloud)
+    series = openfoam.momentum_series(work)
+    weight = runner.solids_weight(meta)
+    mat = meta["material"]
+    assert isinstance(mat, dict)
+    lengths = [float(v) for v in meta["lengths"]]  # type: ignore[union-attr]
+    area, volume = lengths[0] * lengths[1], float(np.prod(lengths))
+    solids = float(meta["n_particles"]) * physics.particle_volume(float(meta["d_p"]))  # type: ignore[arg-type]
+    gas_weight = float(mat["rho_g"]) * float(mat["gravity"]) * (volume - solids)
+    rows = []
+    for t in times[1:]:
+        dt = step_length(work, t)
+        i = int(np.argmin(np.abs(series.t - t)))
+        if abs(series.t[i] - t) > 0.25 * dt:
+            raise openfoam.FoamReadError(f"{work}: no momentum series at t = {t:.9g}")
+        if i == 0:  # the run's first step: the series has no step before it
+            continue
+        step = series.t[i] - series.t[i - 1]
+        p_rate = (series.particles[i, 2] - series.particles[i - 1, 2]) / step
+        g_rate = (series.gas[i, 2] - series.gas[i - 1, 2]) / step
+        drag = -float(openfoam.read_momentum_transfer(work, t)[..., 2].sum()) / dt
+        jump = drive.jump_at(work, t, float(meta["pressure_jump"]), float(meta["dt"]))  # type: ignore[arg-type]
+        received = float(mat["rho_g"]) * abs(jump) * area - gas_weight - g_rate
+        rows.append(
+            {
+                "time": t,
+                "drag": drag / weight,
+                "particles_rate": p_rate / weight,
+                "other": (p_rate - drag) / weight + 1.0,
+                "gas_received": received / weight,
+            }
+        )
+    if not rows:
+        raise openfoam.FoamReadError(f"{work}: no write after the run's first step")
+    return {"case": str(rundir), "application": str(meta["application"]), "start": times[0],
+            "cloud": dict(cloud or {}), "rows": rows}  # fmt: skip

@@ -325,7 +325,7 @@ def _cloud_properties(case: Case, cfg: Mapping[str, Any], collisions: bool) -> d
         sub["implicitCoeffs"] = {
             "alphaMin": 0.0001,
             "rhoMin": 1.0,
-            "applyLimiting": True,
+            "applyLimiting": bool(mp.get("limiting", True)),
             "applyGravity": False,
             "particleStressModel": {
                 "type": "HarrisCrighton",
