@@ -56,7 +56,8 @@ def wallis_line(cfg: dict) -> str:
         alpha_packed=mp["alpha_packed"],
         eps=mp["eps"],
     )
-    return f"MPPICFoam, pSolid {mp['p_solid']:g} Pa, Wallis c_d/c_k {ratio:.2f}"
+    limiter = "" if mp.get("limiting", True) else ", packing limiter off"
+    return f"MPPICFoam, pSolid {mp['p_solid']:g} Pa{limiter}, Wallis c_d/c_k {ratio:.2f}"
 
 
 def describe(figures: Path, prefix: str) -> None:
@@ -87,6 +88,13 @@ def describe(figures: Path, prefix: str) -> None:
         f"{span([h['structure_vertical_cells'] for h in het])}; slip / Wen & Yu "
         f"{span([h['slip_over_wen_yu'] for h in het])}; steady {check['steady']} (drift "
         f"{100 * check['drift']:.1f} %), largest Courant {check['courant_max']:.2f}"
+    )
+    rate = check.get("mixture_rate")
+    print(
+        f"   drag / buoyant weight over the snapshots {min(check['drag_over_weight']):.3f}-"
+        f"{max(check['drag_over_weight']):.3f}; "
+        "mixture momentum rate "
+        + ("not measured" if rate is None else f"{100 * rate:+.2f} % of it")
     )
     corr = pd.read_csv(figures / f"{prefix}_corrections.csv")
     for line in correction_lines(corr, corr.filter_dp.isin([9.0, 15.0, 21.0]), baseline=True):

@@ -4,18 +4,23 @@ it was fitted to, beside the setting's row of ``tradeoff.csv`` (the worst kappa 
 curve errors). The tradeoff's own table gives only the worst kappa over the methods; this
 says which method it was and whether the variant fitted kappa to the same bins.
 
-    .venv/bin/python bench/tradeoff_kappa.py results/<scene> --copy DIR
+    .venv/bin/python bench/tradeoff_kappa.py results/<scene> --copy DIR [--config FILE ...]
     .venv/bin/python bench/tradeoff_kappa.py --from-copies DIR
 
 ``--copy`` keeps ``tradeoff.csv|png`` and ``<setting>_kappa.csv`` (the reference's and each
 variant's ``analysis/kappa.csv``) in DIR and prints from them; ``--from-copies`` prints from
 such a copy (committed: ``bench/figures/clusters_tradeoff/``, printout
-``bench/figures/clusters_tradeoff.txt``).
+``bench/figures/clusters_tradeoff.txt``). For each variant that ran the solver, ``--copy``
+also keeps ``<setting>_solver.json``: the solver's wall and CPU seconds, fluid steps and
+solver starts from the run's per-step record and, with ``--config`` (the scene and overlay
+files the tradeoff ran with, merged in order as Snakemake does), the cost model's estimate for
+the variant's configuration, which the printout sets beside them.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import shutil
 from pathlib import Path
 
@@ -25,8 +30,40 @@ import pandas as pd
 FORM = "B"
 
 
-def copy(results: Path, out: Path) -> None:
-    """The tradeoff table, its figure and every setting's kappa table into ``out``."""
+def solver_record(variant: Path) -> dict | None:
+    """Totals of a run variant's per-step records (one per solver start; None: no run)."""
+    files = sorted(variant.glob("runs/*/postProcessing/coarsedrag.steps/*/steps.dat"))
+    if not files:
+        return None
+    wall = cpu = 0.0
+    steps = starts = 0
+    for f in files:
+        a = np.loadtxt(f, ndmin=2)
+        if a.size == 0:
+            continue
+        # ExecutionTime and ClockTime count from each solver start
+        wall, cpu = wall + float(a[-1, 2]), cpu + float(a[-1, 1])
+        steps, starts = steps + len(a), starts + 1
+    return {"wall_s": wall, "cpu_s_rank0": cpu, "steps": steps, "starts": starts}
+
+
+def model_of(configs: list[Path], setting: str) -> dict:
+    """The cost model's row (``coarsedrag cost``) for ``setting``'s configuration."""
+    from coarsedrag import config, cost, tradeoff
+
+    cfg = config.load(configs[0])
+    for extra in configs[1:]:
+        cfg = config.merge(cfg, config.load_yaml(extra))
+    vcfg = config.validate(tradeoff.variant_config(config.validate(cfg), setting))
+    rows = cost.table(vcfg)
+    if len(rows) != 1:
+        raise SystemExit(f"{setting}: {len(rows)} cases; the printout compares one")
+    return {**rows[0], "safety": float(vcfg["cost"]["safety"])}
+
+
+def copy(results: Path, out: Path, configs: list[Path] | None = None) -> None:
+    """The tradeoff table, its figure and every setting's kappa table into ``out`` (and each
+    run variant's solver totals, with the cost model's estimate given ``configs``)."""
     trade = results / "tradeoff"
     if not (trade / "tradeoff.csv").exists():
         raise SystemExit(f"{trade / 'tradeoff.csv'}: no tradeoff table (run `snakemake tradeoff`)")
@@ -41,6 +78,11 @@ def copy(results: Path, out: Path) -> None:
         src = trade / setting / "analysis" / "kappa.csv"
         if src.exists():
             shutil.copy(src, out / f"{setting}_kappa.csv")
+        record = solver_record(trade / setting)
+        if record is not None:
+            if configs:
+                record["model"] = model_of(configs, setting)
+            (out / f"{setting}_solver.json").write_text(json.dumps(record, indent=1) + "\n")
 
 
 def kappa_rows(path: Path) -> pd.DataFrame:
@@ -66,7 +108,12 @@ def show(copies: Path) -> str:
             f"{row.curve_bins} bins); width curves rms {row.width_curve_rms_error:.3g} "
             f"({row.width_curve_error_in_ref_halfwidths:.3g}, {row.width_curve_points} points)"
         )
+        solver = copies / f"{row.setting}_solver.json"
+        if solver.exists():
+            lines.append("  " + solver_line(json.loads(solver.read_text())))
         k = kappa_rows(copies / f"{row.setting}_kappa.csv")
+        if k.empty and row.setting != "reference":
+            lines.append("  no kappa (fewer than the widths a Delta_f -> inf fit needs)")
         for r in k.itertuples():
             if np.isfinite(r.kappa_lo) and np.isfinite(r.kappa_hi):
                 interval = f"[{r.kappa_lo:.3f}, {r.kappa_hi:.3f}]"
@@ -83,16 +130,33 @@ def show(copies: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
+def solver_line(r: dict) -> str:
+    text = (
+        f"solver: {r['wall_s']:.0f} s wall, {r['cpu_s_rank0']:.0f} CPU-s on rank 0, "
+        f"{r['steps']} fluid steps in {r['starts']} solver starts (per-step record)"
+    )
+    m = r.get("model")
+    if m:
+        model_s = float(m["core_hours"]) * 3600.0 / int(m["tasks"])
+        text += (
+            f"; cost model without its {m['safety']:g} safety factor {model_s:.0f} s in "
+            f"{m['cfd_steps']} steps: measured/model {r['wall_s'] / model_s:.2f} "
+            f"(steps {r['steps'] / float(m['cfd_steps']):.2f})"
+        )
+    return text
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results", nargs="?", type=Path, help="results/<scene> (with --copy)")
     ap.add_argument("--copy", type=Path, help="keep the tables here, then print from them")
     ap.add_argument("--from-copies", type=Path, help="print from a copy made by --copy")
+    ap.add_argument("--config", type=Path, nargs="+", help="with --copy: the scene and overlays")
     args = ap.parse_args(argv)
     if args.from_copies:
         where = args.from_copies
     elif args.results and args.copy:
-        copy(args.results, args.copy)
+        copy(args.results, args.copy, args.config)
         where = args.copy
     else:
         ap.error("give results/<scene> --copy DIR, or --from-copies DIR")

@@ -104,7 +104,7 @@ properties:
           beta: {type: number, minimum: 0, default: 2.0}
           alpha_packed: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.6}
           eps: {type: number, exclusiveMinimum: 0, default: 1.0e-2, description: "keeps the stress finite at packing (OpenFOAM's MPPIC tutorials: 1e-2)"}
-          limiting: {type: boolean, default: true, description: "the implicit packing model's applyLimiting (OpenFOAM's MPPIC tutorials: on). On, it keeps a face's stress correction only where it opposes the mean particle flux through the face: that changes the cloud's momentum without passing it to the gas, a force on the particles that is neither drag nor gravity and depends on the mesh frame (bench/mppic_momentum.py); off, the stress conserves it"}
+          limiting: {type: boolean, description: "the implicit packing model's applyLimiting (unset: on, as in OpenFOAM's MPPIC tutorials; left out of a configuration that does not set it, so runs made before it existed are not invalidated). On, it keeps a face's stress correction only where it opposes the mean particle flux through the face: that changes the cloud's momentum without passing it to the gas, a force on the particles that is neither drag nor gravity and depends on the mesh frame (bench/mppic_momentum.py); off, the stress conserves it"}
           damping: {enum: [none, relaxation], default: relaxation, description: "relaxation: particle velocities relaxed towards the local mean over a collision time (O'Rourke & Snider 2010)"}
           isotropy: {enum: [none, stochastic], default: stochastic, description: "stochastic: collisions randomise velocity directions over a collision time (O'Rourke & Snider 2012)"}
       seed: {type: integer, minimum: 0, default: 1}

@@ -29,6 +29,14 @@ def _run(*args: str) -> str:
     ("script", "args", "printout"),
     [
         ("restart_cost.py", ["show", "bench/figures/restart_cost"], "restart_cost.txt"),
+        *[
+            (
+                "mppic_momentum.py",
+                ["show", f"bench/figures/mppic_momentum_clusters{tag}.json"],
+                f"mppic_momentum_clusters{tag}.txt",
+            )
+            for tag in ("", "_start")
+        ],
         (
             "drag_transfer.py",
             ["show", "bench/figures/drag_transfer_clusters.json"],
@@ -89,7 +97,7 @@ def _run(*args: str) -> str:
                 ["summary", f"bench/figures/machine_monitor_clusters{tag}.tsv"],
                 f"machine_monitor_clusters{tag}.txt",
             )
-            for tag in ("", "_ext1", "_ext2")
+            for tag in ("", "_ext1", "_ext2", "_small_box")
         ],
         ("grid_dependence.py", [], "grid_dependence.txt"),
         # the grid controls' files sit beside these scripts' inputs: neither takes them up
@@ -388,3 +396,24 @@ def test_tradeoff_kappa_sets_each_method_beside_the_reference(tmp_path):
         "bins; against the reference -0.500 (reference from 8 bins)"
     ) in text
     assert "9.0" not in text and "7.0" not in text  # model B, not divided, only
+
+
+def test_tradeoff_kappa_sets_a_variants_solver_run_beside_the_cost_model(tmp_path):
+    """The per-step records of a run variant summed over its solver starts (ExecutionTime and
+    ClockTime count from each start), set beside the model's wall time without its safety
+    factor (core-hours over the ranks)."""
+    mod = bench_script("tradeoff_kappa")
+    steps = tmp_path / "trade" / "small_box" / "runs" / "c" / "postProcessing" / "coarsedrag.steps"
+    for start, rows in {
+        "0": "0.1 1.0 1.2 1 0.1\n0.2 2.0 2.5 1 0.1\n",
+        "0.2": "0.3 1.5 1.5 1 0.2\n",
+    }.items():
+        (steps / start).mkdir(parents=True)
+        (steps / start / "steps.dat").write_text("# Time Exec Clock sub Co\n" + rows)
+    record = mod.solver_record(tmp_path / "trade" / "small_box")
+    assert record == {"wall_s": 4.0, "cpu_s_rank0": 3.5, "steps": 3, "starts": 2}
+    assert mod.solver_record(tmp_path / "trade" / "seeds") is None
+    record["model"] = {"core_hours": 4.0 / 3600 * 2 / 2, "tasks": 2, "cfd_steps": 6, "safety": 1.5}
+    line = mod.solver_line(record)
+    assert "4 s wall, 4 CPU-s on rank 0, 3 fluid steps in 2 solver starts" in line
+    assert "without its 1.5 safety factor 2 s in 6 steps: measured/model 2.00 (steps 0.50)" in line

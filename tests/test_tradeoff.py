@@ -172,6 +172,19 @@ def test_compare_measures_errors_in_reference_halfwidths(tmp_path):
     text = tradeoff.verdicts(table)
     assert "near (a): saves 50 % CPU; within the reference's own 95 % uncertainty" in text
     assert "far (b): saves 90 % CPU; 4.0x the reference's 95 % half-width away" in text
+    # a variant with curves but no kappa (a box too small for a Delta_f -> inf fit) is
+    # judged on its curves, and says so
+    nokappa = table.copy()
+    nokappa.loc[nokappa.setting == "near", ["kappa_abs_error", "kappa_error_in_ref_halfwidths"]] = (
+        float("nan")
+    )
+    text = tradeoff.verdicts(nokappa)
+    assert (
+        "near (a): saves 50 % CPU; within the reference's own 95 % uncertainty (on the curves "
+        "alone: no kappa to compare)"
+    ) in text
+    assert "far (b): saves 90 % CPU; 4.0x the reference's 95 % half-width away" in text
+    tradeoff.plot(nokappa, tmp_path / "nokappa.png")  # labelled "(no kappa)": looked at
 
 
 def test_width_curves_are_compared_with_the_interpolated_reference():

@@ -448,6 +448,7 @@ def worst_error(row: Any) -> float:
 def verdicts(table: pd.DataFrame) -> list[str]:
     """Plain sentences: which knobs are cheap in accuracy and which are expensive."""
     out = []
+    ref_kappa = bool(np.isfinite(table.iloc[0].kappa_error_in_ref_halfwidths))
     for row in table.iloc[1:].itertuples():
         err = worst_error(row)
         status = str(getattr(row, "status", "ok"))
@@ -470,6 +471,8 @@ def verdicts(table: pd.DataFrame) -> list[str]:
             cost_word = f"saves {100 * saving:.0f} %"
         else:
             cost_word = f"costs {-100 * saving:.0f} % more"
+        if ref_kappa and np.isfinite(err) and not np.isfinite(row.kappa_error_in_ref_halfwidths):
+            verdict += " (on the curves alone: no kappa to compare)"
         out.append(f"{row.setting} ({row.knob}): {cost_word} CPU; {verdict}")
     return out
 
@@ -487,6 +490,7 @@ def plot(table: pd.DataFrame, out: Path) -> Path:
     import matplotlib.ticker
 
     fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
+    ref_kappa = bool(np.isfinite(table.iloc[0].kappa_error_in_ref_halfwidths))
     for row in table.itertuples():
         err = worst_error(row)
         y = 0.0 if row.setting == "reference" else err
@@ -514,8 +518,11 @@ def plot(table: pd.DataFrame, out: Path) -> Path:
                 textcoords="offset points",
             )
             continue
+        # a variant without the reference's kappa is placed by its curves alone: say so
+        no_kappa = ref_kappa and not np.isfinite(row.kappa_error_in_ref_halfwidths)
+        label = f"{row.setting} (no kappa)" if no_kappa else row.setting
         ax.annotate(
-            row.setting, (row.cost_ratio, y), fontsize=8, xytext=(4, 4), textcoords="offset points"
+            label, (row.cost_ratio, y), fontsize=8, xytext=(4, 4), textcoords="offset points"
         )
     ax.axhline(1.0, color="k", lw=0.8, ls="--")
     ax.set_xscale("log")
@@ -528,9 +535,13 @@ def plot(table: pd.DataFrame, out: Path) -> Path:
     if hi / lo < 3:  # a narrow span: finer ticks
         candidates = (0.5, 0.6, 0.7, 0.8, 0.9, 1, 1.1, 1.2, 1.5, 2)
     ticks = [t for t in candidates if lo <= t <= hi]
+    if len(ticks) < 3:  # e.g. 0.2-1.2: 0.5 and 1 alone leave the cheap end unlabelled
+        finer = (0.01, 0.02, 0.03, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1, 1.5, 2, 3, 5, 10)
+        ticks = [t for t in finer if lo <= t <= hi]
     ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
     ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-    ax.text(lo, 1.0, " reference 95 % half-width", va="bottom", ha="left", fontsize=8)
+    # at the costly end, where the reference sits below the line, clear of the cheap points
+    ax.text(hi, 1.0, "reference 95 % half-width ", va="bottom", ha="right", fontsize=8)
     ax.set_xlabel("CPU cost relative to the reference")
     ax.set_ylabel("error / reference 95 % half-width\n(worst of kappa and the curves)")
     ax.set_ylim(bottom=-0.08 * max(1.0, ax.get_ylim()[1]))
