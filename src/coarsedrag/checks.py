@@ -149,10 +149,11 @@ def case_checks(
         )
     if snaps and snaps[0].backend == "MPPICFoam":
         msg += (
-            " (MP-PIC: with the packing model's limiter on, solver.mppic.limiting, part of the "
-            "weight is carried by a force that is neither drag nor gravity: the limiter changes "
-            "the cloud's momentum without passing it to the gas, bench/mppic_momentum.py; the "
-            "mixture-momentum balance is the check)"
+            " (MP-PIC: MPPICFoam's particle-phase models, the packing limiter "
+            "(solver.mppic.limiting) and the damping and isotropy, change the cloud's momentum "
+            "without passing it to the gas, and its coupling need not give the gas exactly the "
+            "drag the particles feel, so the drag alone need not carry the weight: "
+            "bench/mppic_momentum.py; the mixture-momentum balance is the check)"
         )
     rate, corrections, sentence = mixture_message(momentum)
     return CaseChecks(
