@@ -4,7 +4,10 @@ README's tolerances) and ``bench/validation.py`` (which prints the figures the R
 
 Each function builds a small DPMFoam case in ``work``, runs it and returns what was measured
 as a plain dict (numbers, lists of numbers per snapshot), so that a test and the benchmark
-read one and the same measurement.
+read one and the same measurement. :func:`drag_against_transfer` and :func:`momentum_budget`
+instead run a copy of any run's write on for a few steps (:func:`run_on`): what a snapshot's
+drag is, and where the particles' weight goes (``bench/drag_transfer.py``,
+``bench/mppic_momentum.py``).
 """
 
 from __future__ import annotations
