@@ -35,7 +35,7 @@ def _run(*args: str) -> str:
                 ["show", f"bench/figures/mppic_momentum_clusters{tag}.json"],
                 f"mppic_momentum_clusters{tag}.txt",
             )
-            for tag in ("", "_start")
+            for tag in ("", "_start", "-small")
         ],
         (
             "drag_transfer.py",
