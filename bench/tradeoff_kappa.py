@@ -31,20 +31,16 @@ FORM = "B"
 
 
 def solver_record(variant: Path) -> dict | None:
-    """Totals of a run variant's per-step records (one per solver start; None: no run)."""
+    """Totals of a run variant's per-step records (``cost.read_steps``: the legs of every
+    solver start joined, a leg rerun from a write counted once; None: no run)."""
+    from coarsedrag import cost
+
     files = sorted(variant.glob("runs/*/postProcessing/coarsedrag.steps/*/steps.dat"))
     if not files:
         return None
-    wall = cpu = 0.0
-    steps = starts = 0
-    for f in files:
-        a = np.loadtxt(f, ndmin=2)
-        if a.size == 0:
-            continue
-        # ExecutionTime and ClockTime count from each solver start
-        wall, cpu = wall + float(a[-1, 2]), cpu + float(a[-1, 1])
-        steps, starts = steps + len(a), starts + 1
-    return {"wall_s": wall, "cpu_s_rank0": cpu, "steps": steps, "starts": starts}
+    rec = cost.read_steps(files)
+    return {"wall_s": rec.wall_s, "cpu_s_rank0": rec.cpu_s, "steps": int(rec.t.size),
+            "starts": rec.legs}  # fmt: skip
 
 
 def model_of(configs: list[Path], setting: str) -> dict:

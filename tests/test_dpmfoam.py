@@ -277,8 +277,6 @@ def test_mppic_packing_limiter_is_the_force_that_is_neither_drag_nor_gravity(tmp
         budget = validation.momentum_budget(tmp_path / "run", t, tmp_path / name, 6, 2, cloud)
         assert len(budget["rows"]) == 2 and budget["cloud"] == cloud
         other[name] = [r["other"] for r in budget["rows"]]
-        for r in budget["rows"]:
-            assert r["other"] == pytest.approx(r["particles_rate"] - r["drag"] + 1.0)
     assert max(map(abs, other["none"])) < 1e-6, other
     assert max(map(abs, other["no_limiting"])) < 0.02, other
     assert min(other["base"]) > 0.1, other

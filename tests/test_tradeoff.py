@@ -184,7 +184,7 @@ def test_compare_measures_errors_in_reference_halfwidths(tmp_path):
         "alone: no kappa to compare)"
     ) in text
     assert "far (b): saves 90 % CPU; 4.0x the reference's 95 % half-width away" in text
-    tradeoff.plot(nokappa, tmp_path / "nokappa.png")  # labelled "(no kappa)": looked at
+    assert tradeoff.plot(nokappa, tmp_path / "nokappa.png").stat().st_size > 0  # it draws
 
 
 def test_width_curves_are_compared_with_the_interpolated_reference():
