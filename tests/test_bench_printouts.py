@@ -417,3 +417,59 @@ def test_tradeoff_kappa_sets_a_variants_solver_run_beside_the_cost_model(tmp_pat
     line = mod.solver_line(record)
     assert "4 s wall, 4 CPU-s on rank 0, 3 fluid steps in 2 solver starts" in line
     assert "without its 1.5 safety factor 2 s in 6 steps: measured/model 2.00 (steps 0.50)" in line
+
+
+def _realization(figures: Path, scene: str, eulerian_9: float, half: float = 0.05) -> None:
+    """A committed run's case check and correction table as bench/realizations.py reads them:
+    every quantity 1 but the Eulerian correction at 9 d_p, ``eulerian_9`` +- ``half``."""
+    import json
+
+    het = [{"filtered": [{"width": w, "ratio": 1.0} for w in (3, 5, 7)],
+            "structure_lateral_cells": 1.0, "slip_over_wen_yu": 1.0}] * 2  # fmt: skip
+    (figures / f"{scene}_d50_phi0.100.json").write_text(
+        json.dumps({"heterogeneity": het, "drag_over_weight": [1.0, 1.0]})
+    )
+    rows = [
+        dict(
+            form="B",
+            n_p=1,
+            phi_lo=0.1,
+            phi_hi=0.12,
+            filter_dp=w,
+            method=m,
+            reliable=True,
+            ratio=r,
+            ratio_lo=r - half,
+            ratio_hi=r + half,
+        )  # fmt: skip
+        for m in ("eulerian", "lagrangian")
+        for w in (9.0, 15.0)
+        for r in [eulerian_9 if (m, w) == ("eulerian", 9.0) else 1.0]
+    ]
+    rows.append({**rows[0], "phi_lo": 0.12, "phi_hi": 0.14, "ratio": 9.0})  # another bin
+    pd.DataFrame(rows).to_csv(figures / f"{scene}_corrections.csv", index=False)
+
+
+def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp_path):
+    (tmp_path / "realizations").mkdir()
+    _realization(tmp_path, "clusters-small", 0.40)
+    _realization(tmp_path / "realizations", "clusters-small-seed2", 0.50)
+    _realization(tmp_path / "realizations", "clusters-small-seed3", 0.60)
+    _realization(tmp_path, "clusters-small-nolimit", 0.60)
+    _realization(tmp_path / "realizations", "clusters-small-nolimit-seed2", 0.70)
+    _realization(tmp_path / "realizations", "clusters-small-other", 5.0)  # not a seed: left out
+    _realization(tmp_path, "clusters-small-psolid1", 0.80)
+    out = _run("bench/realizations.py", "--figures", str(tmp_path)).splitlines()
+    assert out[1] == "== scene (clusters-small): 3 realization(s), seeds 1, 2, 3"
+    line = next(x for x in out if x.startswith("   eulerian 9 d_p: 0.400"))
+    # sd 0.1 between runs against a half-width of 0.05 (sd 0.0255): 3.92; only the middle
+    # run's interval holds the mean of the other two
+    assert line.endswith(
+        "| mean 0.500, sd between runs 0.100, mean 95 % half-width 0.050, "
+        "sd / (half-width / 1.96) 3.92; 1 of 3 intervals hold the others' mean"
+    )
+    # Welch: 0.65 - 0.5 over sqrt(0.01 / 3 + 0.005 / 2) = 0.0764
+    assert "   eulerian 9 d_p: +0.150 (+2.0 standard errors)" in out
+    assert "   drag / weight: +0.000 (no spread between runs to set it against)" in out
+    # psolid1 against the scene: (0.8 - 0.5) / (0.1 sqrt(4 / 3)) = 2.6 sds
+    assert "   eulerian 9 d_p: 0.800 (+2.6)" in out

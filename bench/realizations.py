@@ -1,0 +1,224 @@
+"""Realizations of `clusters-small` side by side: the scene's own run (solver.seed 1) and the
+same scene from other LIGGGHTS packings (bench/realizations/seed*.yaml), each through the whole
+workflow; the limiter control (bench/mppic-nolimit.yaml) likewise with its own realizations
+(bench/realizations/nolimit-seed*.yaml). Two questions: does one run's 95 % interval hold the
+spread between runs, and are the single-run controls' shifts (the limiter, pSolid, DEM in the
+same box) larger than that spread?
+
+    .venv/bin/python bench/realizations.py [--figures bench/figures]
+    .venv/bin/python bench/realizations.py --copy results   # first copy the runs' files
+
+``--copy RESULTS`` copies each realization's case check and correction table from
+``RESULTS/<scene>/{checks,analysis}`` to ``<figures>/realizations/<scene>_*``; the printout
+always reads the committed copies (the seed-1 runs and the controls from ``<figures>``
+itself), so it is reproducible from the repository alone. No solver runs.
+
+Per run: the heterogeneity over its snapshots (means over them of the std of phi after 3- and
+5-cell filters over the Poisson value, the noise-removed structure length across gravity, the
+slip over Wen & Yu's), the drag over the buoyant weight, and the Eulerian and Lagrangian
+corrections (model B, n_p = 1) in the phi_f bin holding <phi> = 0.1 at 9 and 15 d_p with their
+95 % intervals. Per group: the mean over its runs, the sample sd between them, the mean 95 %
+half-width within a run and their ratio sd / (half-width / 1.96): about 1 where a run's
+interval is as wide as the spread between runs, above 1 where it understates it; and how
+many runs' intervals hold the mean of the other runs. Between the two groups: the difference
+of their means with Welch's standard error. A single-run control is set against the scene's
+group as (value - mean) / (sd sqrt(1 + 1/n)): how many between-run sds away it lies.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import shutil
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+ROOT = Path(__file__).resolve().parents[1]
+CASE = "d50_phi0.100"
+GROUPS = {"scene": "clusters-small", "limiter off": "clusters-small-nolimit"}
+CONTROLS = ("clusters-small-psolid0p3", "clusters-small-psolid0p6", "clusters-small-psolid1")
+JUDGE = "clusters-dem"
+WIDTHS = (9.0, 15.0)
+METHODS = ("eulerian", "lagrangian")
+
+
+@dataclass
+class Run:
+    scene: str
+    seed: int
+    values: dict[str, float] = field(default_factory=dict)
+    intervals: dict[str, tuple[float, float]] = field(default_factory=dict)
+    reliable: dict[str, bool] = field(default_factory=dict)
+
+
+def quantities() -> list[str]:
+    het = ["std/Poisson 3 cells", "std/Poisson 5 cells", "structure across", "slip / Wen & Yu"]
+    corr = [f"{m} {w:g} d_p" for m in METHODS for w in WIDTHS]
+    return [*het, "drag / weight", *corr]
+
+
+def read_run(check_file: Path, table_file: Path, scene: str, seed: int) -> Run:
+    check = json.loads(check_file.read_text())
+    het = check["heterogeneity"]
+    run = Run(scene, seed)
+    for w in (3, 5):
+        run.values[f"std/Poisson {w} cells"] = float(
+            np.mean([f["ratio"] for h in het for f in h["filtered"] if f["width"] == w])
+        )
+    run.values["structure across"] = float(np.mean([h["structure_lateral_cells"] for h in het]))
+    run.values["slip / Wen & Yu"] = float(np.mean([h["slip_over_wen_yu"] for h in het]))
+    run.values["drag / weight"] = float(np.mean(check["drag_over_weight"]))
+    corr = pd.read_csv(table_file)
+    sel = corr[
+        (corr.form == "B")
+        & (corr.n_p == 1)
+        & (corr.phi_lo <= 0.1)
+        & (corr.phi_hi > 0.1)
+        & corr.filter_dp.isin(WIDTHS)
+        & corr.method.isin(METHODS)
+    ]
+    for r in sel.itertuples():
+        key = f"{r.method} {r.filter_dp:g} d_p"
+        run.values[key] = float(r.ratio)
+        run.intervals[key] = (float(r.ratio_lo), float(r.ratio_hi))
+        run.reliable[key] = bool(r.reliable)
+    missing = [q for q in quantities() if q not in run.values]
+    if missing:
+        raise SystemExit(f"{table_file}: no row for {', '.join(missing)}")
+    return run
+
+
+def files(figures: Path, scene: str) -> tuple[Path, Path] | None:
+    """A committed run's case check and correction table: the realizations' copies first,
+    then the scene's own committed copies."""
+    for d in (figures / "realizations", figures):
+        check, table = d / f"{scene}_{CASE}.json", d / f"{scene}_corrections.csv"
+        if check.is_file() and table.is_file():
+            return check, table
+    return None
+
+
+def seed_of(scene: str, base: str) -> int | None:
+    if scene == base:
+        return 1
+    m = re.fullmatch(re.escape(base) + r"-seed(\d+)", scene)
+    return int(m.group(1)) if m else None
+
+
+def group_runs(figures: Path, base: str) -> list[Run]:
+    scenes = {base}
+    for d in (figures / "realizations", figures):
+        scenes |= {
+            p.name.removesuffix(f"_{CASE}.json") for p in d.glob(f"{base}-seed*_{CASE}.json")
+        }
+    runs = []
+    for scene in scenes:
+        seed = seed_of(scene, base)
+        found = files(figures, scene)
+        if seed is not None and found:
+            runs.append(read_run(*found, scene, seed))
+    return sorted(runs, key=lambda r: r.seed)
+
+
+def copy(results: Path, figures: Path) -> list[str]:
+    out = figures / "realizations"
+    out.mkdir(parents=True, exist_ok=True)
+    copied = []
+    for base in GROUPS.values():
+        for res in sorted(results.glob(f"{base}-seed*")):
+            check = res / "checks" / f"{CASE}.json"
+            table = res / "analysis" / "corrections.csv"
+            if seed_of(res.name, base) is None or not (check.is_file() and table.is_file()):
+                continue
+            shutil.copy(check, out / f"{res.name}_{CASE}.json")
+            shutil.copy(table, out / f"{res.name}_corrections.csv")
+            copied.append(res.name)
+    return copied
+
+
+def fmt(q: str, v: float) -> str:
+    return f"{v:.3f}" if q.startswith(METHODS) or q == "drag / weight" else f"{v:.2f}"
+
+
+def describe_group(name: str, runs: list[Run]) -> dict[str, tuple[float, float, int]]:
+    """Print the group's runs and its statistics; return quantity -> (mean, sd, n)."""
+    print(f"== {name}: {len(runs)} realization(s), seeds {', '.join(str(r.seed) for r in runs)}")
+    stats = {}
+    for q in quantities():
+        vals = np.array([r.values[q] for r in runs])
+        per_run = []
+        for r in runs:
+            s = fmt(q, r.values[q])
+            if q in r.intervals:
+                lo, hi = r.intervals[q]
+                s += f" [{lo:.3f}, {hi:.3f}]" + ("" if r.reliable[q] else "*")
+            per_run.append(s)
+        n = len(vals)
+        mean = float(vals.mean())
+        sd = float(vals.std(ddof=1)) if n > 1 else math.nan
+        stats[q] = (mean, sd, n)
+        line = f"   {q}: " + "; ".join(per_run) + f" | mean {fmt(q, mean)}"
+        if n > 1:
+            line += f", sd between runs {sd:.3f}"
+        if q in runs[0].intervals and n > 1:
+            half = float(np.mean([(r.intervals[q][1] - r.intervals[q][0]) / 2 for r in runs]))
+            held = sum(
+                r.intervals[q][0]
+                <= np.mean([o.values[q] for o in runs if o is not r])
+                <= r.intervals[q][1]
+                for r in runs
+            )
+            line += (
+                f", mean 95 % half-width {half:.3f}, sd / (half-width / 1.96) "
+                f"{sd / (half / 1.96):.2f}; {held} of {n} intervals hold the others' mean"
+            )
+        print(line)
+    return stats
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--figures", type=Path, default=ROOT / "bench" / "figures")
+    ap.add_argument("--copy", type=Path, default=None, metavar="RESULTS")
+    args = ap.parse_args(argv)
+    if args.copy is not None:
+        copied = copy(args.copy, args.figures)
+        print(f"# copied {', '.join(copied) or 'nothing'}", file=sys.stderr)
+    print("# corrections: model B, n_p = 1, phi_f bin holding <phi> = 0.1; * = unreliable bin")
+    group_stats = {}
+    for name, base in GROUPS.items():
+        runs = group_runs(args.figures, base)
+        if not runs:
+            raise SystemExit(f"no committed run of {base} under {args.figures}")
+        group_stats[name] = describe_group(f"{name} ({base})", runs)
+    (a_name, a), (b_name, b) = group_stats.items()
+    print(f"== {b_name} minus {a_name}: difference of the means (Welch standard error)")
+    for q in quantities():
+        (ma, sa, na), (mb, sb, nb) = a[q], b[q]
+        se = math.sqrt(sa**2 / na + sb**2 / nb) if na > 1 and nb > 1 else math.nan
+        if se > 0:
+            print(f"   {q}: {mb - ma:+.3f} ({(mb - ma) / se:+.1f} standard errors)")
+        else:  # one run in a group, or none of the runs differ
+            print(f"   {q}: {mb - ma:+.3f} (no spread between runs to set it against)")
+    print(f"== single runs against the {a_name}'s realizations: value (between-run sds away)")
+    singles = [(s, files(args.figures, s)) for s in (*CONTROLS, JUDGE)]
+    singles = [(s, read_run(*f, s, 1)) for s, f in singles if f]
+    print("   " + " | ".join(s.removeprefix("clusters-small-") for s, _ in singles))
+    for q in quantities():
+        mean, sd, n = a[q]
+        parts = []
+        for _, run in singles:
+            z = (run.values[q] - mean) / (sd * math.sqrt(1 + 1 / n)) if sd > 0 else math.nan
+            parts.append(f"{fmt(q, run.values[q])} ({z:+.1f})")
+        print(f"   {q}: " + " | ".join(parts))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
