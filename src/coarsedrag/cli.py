@@ -127,6 +127,18 @@ def _cost(args: argparse.Namespace) -> int:
         if args.markdown
         else cost.format_table(rows)
     )
+    if args.measure:
+        import tempfile
+
+        from . import calibration
+
+        print("# measured on this machine now (calibration.py: a homogeneous start; a")
+        print("# clustered state costs more per step):")
+        for case in config.cases(cfg):
+            steps = args.steps or calibration.default_steps(case, cfg)
+            with tempfile.TemporaryDirectory(prefix=f"coarsedrag-measure-{case.name}-") as tmp:
+                m = calibration.measure(case, cfg, steps, Path(tmp))
+            print(m.describe(cost.estimate_case(case, cfg), float(cfg["cost"]["safety"])))
     return 0
 
 
@@ -209,6 +221,15 @@ def main(argv: list[str] | None = None) -> int:
     c.add_argument("--tasks", type=int, default=None, help="MPI ranks per case (override)")
     c.add_argument(
         "--markdown", action="store_true", help="the table as README.md shows it (Markdown)"
+    )
+    c.add_argument(
+        "--measure",
+        action="store_true",
+        help="also run a few steps of each case here (from rest, its solver and ranks) and "
+        "scale the model's wall time by this machine's speed",
+    )
+    c.add_argument(
+        "--steps", type=int, default=None, help="steps to measure (default: about 30 s' worth)"
     )
     c.set_defaults(func=_cost)
     b = sub.add_parser(

@@ -1,0 +1,82 @@
+"""``coarsedrag cost SCENE --measure``: a few real solver steps of the scene's own case, set
+beside the cost model's figure for the same steps."""
+
+from __future__ import annotations
+
+import io
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from coarsedrag import calibration, config, cost
+from coarsedrag.cases import plan
+
+from .conftest import needs_openfoam
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _smoke(backend: str = "dpmfoam") -> dict:
+    cfg = config.load("smoke")
+    cfg["backend"] = backend
+    return config.validate(cfg)
+
+
+@needs_openfoam
+@pytest.mark.parametrize("backend", ["dpmfoam", "mppic"])
+def test_measure_runs_the_steps_asked_for_with_the_scenes_ranks(tmp_path, backend):
+    cfg = _smoke(backend)
+    case = config.cases(cfg)[0]
+    m = calibration.measure(case, cfg, 4, tmp_path, progress=io.StringIO())
+    assert (m.steps, m.tasks, m.backend) == (4, int(cfg["solver"]["tasks"]), backend)
+    # the record the runner kept: 5 steps, the first (start-up) left out of the mean
+    rec = cost.read_steps(sorted((tmp_path / "run/postProcessing").glob("*/*/steps.dat")))
+    assert len(rec.cpu) == 5
+    assert m.cpu_per_step == pytest.approx(float(rec.cpu[1:].mean()))
+    assert m.cpu_per_step > 0
+    if backend == "mppic":
+        assert m.subcycles == 1.0
+    else:  # DPMFoam's own sub-cycles from rest: counted, at most what a clustered run takes
+        assert 1.0 <= m.subcycles <= plan.plan_case(case, cfg).foam_subcycles
+    # the model's figure for the same steps, per rank, from the cost section
+    par = cfg["cost"]
+    core = cost.particle_step_s(par, backend) * case.n_particles * m.subcycles + par[
+        "cfd_cell_step_s"
+    ] * math.prod(case.shape)
+    assert m.model_per_step == pytest.approx(core / m.tasks)
+
+
+def test_measure_refuses_what_it_cannot_run(tmp_path):
+    cfg = _smoke()
+    case = config.cases(cfg)[0]
+    with pytest.raises(ValueError, match="--steps must be at least 1"):
+        calibration.measure(case, cfg, 0, tmp_path)
+    cfd = config.validate({**config.load("smoke"), "backend": "cfdem"})
+    with pytest.raises(ValueError, match="not backend 'cfdem'"):
+        calibration.measure(config.cases(cfd)[0], cfd, 3, tmp_path)
+    assert not any(tmp_path.iterdir())  # refused before anything was written
+
+
+def test_the_models_wall_time_is_scaled_by_the_measured_ratio():
+    cfg = _smoke()
+    case = config.cases(cfg)[0]
+    est = cost.estimate_case(case, cfg)
+    safety = float(cfg["cost"]["safety"])
+    m = calibration.Measurement(case.name, "dpmfoam", 2, 10, 0.6, 0.2, 1.0, 5.0)
+    text = m.describe(est, safety)
+    base = est.wall_hours / safety
+    assert "0.6 CPU-s per step and rank against the model's 0.2 (3.00x" in text
+    assert f"would be {base * 3:.3g} here now, {base * 3 * safety:.3g} with it" in text
+
+
+@needs_openfoam
+def test_the_cli_prints_the_table_and_one_measured_line_per_case():
+    out = subprocess.run(
+        [sys.executable, "-m", "coarsedrag.cli", "cost", "smoke", "--measure", "--steps", "2"],
+        capture_output=True, text=True, cwd=ROOT, check=True,
+    ).stdout.splitlines()  # fmt: skip
+    measured = [x for x in out if x.startswith("d75_phi0.100: 2 steps of dpmfoam on ")]
+    assert len(measured) == 1 and "x; measured in" in measured[0]
