@@ -1,15 +1,17 @@
 """Realizations of `clusters-small` side by side: the scene's own run (solver.seed 1) and the
 same scene from other LIGGGHTS packings (bench/realizations/seed*.yaml), each through the whole
-workflow; the limiter control (bench/mppic-nolimit.yaml) likewise with its own realizations
-(bench/realizations/nolimit-seed*.yaml). Two questions: does one run's 95 % interval hold the
-spread between runs, and are the single-run controls' shifts (the limiter, pSolid, DEM in the
-same box) larger than that spread?
+workflow; likewise the limiter control (bench/mppic-nolimit.yaml) and the pSolid 0.6 Pa control
+(bench/mppic-psolid0p6.yaml, the stress that meets DEM's 9 d_p correction in this box), each
+with realizations of its own (bench/realizations/nolimit-seed*.yaml, psolid0p6-seed*.yaml).
+Two questions: does one run's 95 % interval hold the spread between runs, and are the
+controls' shifts (the limiter, pSolid, DEM in the same box) larger than that spread?
 
     .venv/bin/python bench/realizations.py [--figures bench/figures]
     .venv/bin/python bench/realizations.py --copy results   # first copy the runs' files
+    .venv/bin/python bench/realizations.py --plot bench/figures/realizations.png
 
-``--copy RESULTS`` copies each realization's case check and correction table from
-``RESULTS/<scene>/{checks,analysis}`` to ``<figures>/realizations/<scene>_*``; the printout
+``--copy RESULTS`` copies each realization's case check, correction table and solver
+benchmark from ``RESULTS/<scene>/`` to ``<figures>/realizations/<scene>_*``; the printout
 always reads the committed copies (the seed-1 runs and the controls from ``<figures>``
 itself), so it is reproducible from the repository alone. No solver runs.
 
@@ -20,9 +22,9 @@ corrections (model B, n_p = 1) in the phi_f bin holding <phi> = 0.1 at 9 and 15 
 95 % intervals. Per group: the mean over its runs, the sample sd between them, the mean 95 %
 half-width within a run and their ratio sd / (half-width / 1.96): about 1 where a run's
 interval is as wide as the spread between runs, above 1 where it understates it; and how
-many runs' intervals hold the mean of the other runs. Between the two groups: the difference
-of their means with Welch's standard error. A single-run control is set against the scene's
-group as (value - mean) / (sd sqrt(1 + 1/n)): how many between-run sds away it lies.
+many runs' intervals hold the mean of the other runs. Each control group against the
+scene's: the difference of the means with Welch's standard error. A single-run control
+against the scene's group: (value - mean) / (sd sqrt(1 + 1/n)), in between-run sds.
 """
 
 from __future__ import annotations
@@ -41,8 +43,12 @@ import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = "d50_phi0.100"
-GROUPS = {"scene": "clusters-small", "limiter off": "clusters-small-nolimit"}
-CONTROLS = ("clusters-small-psolid0p3", "clusters-small-psolid0p6", "clusters-small-psolid1")
+GROUPS = {
+    "scene": "clusters-small",
+    "limiter off": "clusters-small-nolimit",
+    "pSolid 0.6 Pa": "clusters-small-psolid0p6",
+}
+CONTROLS = ("clusters-small-psolid0p3", "clusters-small-psolid1")
 JUDGE = "clusters-dem"
 WIDTHS = (9.0, 15.0)
 METHODS = ("eulerian", "lagrangian")
@@ -138,6 +144,9 @@ def copy(results: Path, figures: Path) -> list[str]:
                 continue
             shutil.copy(check, out / f"{res.name}_{CASE}.json")
             shutil.copy(table, out / f"{res.name}_corrections.csv")
+            bench = res / "benchmarks" / "simulate" / f"{CASE}.chunk1.tsv"
+            if bench.is_file():  # the solver job's wall time (Snakemake's benchmark)
+                shutil.copy(bench, out / f"{res.name}_benchmark.tsv")
             copied.append(res.name)
     return copied
 
@@ -146,7 +155,9 @@ def fmt(q: str, v: float) -> str:
     return f"{v:.3f}" if q.startswith(METHODS) or q == "drag / weight" else f"{v:.2f}"
 
 
-def describe_group(name: str, runs: list[Run]) -> dict[str, tuple[float, float, int]]:
+def describe_group(
+    name: str, runs: list[Run], figures: Path
+) -> dict[str, tuple[float, float, int]]:
     """Print the group's runs and its statistics; return quantity -> (mean, sd, n)."""
     print(f"== {name}: {len(runs)} realization(s), seeds {', '.join(str(r.seed) for r in runs)}")
     stats = {}
@@ -179,44 +190,119 @@ def describe_group(name: str, runs: list[Run]) -> dict[str, tuple[float, float, 
                 f"{sd / (half / 1.96):.2f}; {held} of {n} intervals hold the others' mean"
             )
         print(line)
+    walls = {
+        r.seed: float(pd.read_csv(f, sep="\t")["s"].iloc[0])
+        for r in runs
+        if (f := figures / "realizations" / f"{r.scene}_benchmark.tsv").is_file()
+    }
+    if walls:
+        print(
+            "   solver job's wall time (these copies; Snakemake's benchmark): "
+            + ", ".join(f"seed {k} {v:.0f} s" for k, v in walls.items())
+        )
     return stats
+
+
+def plot(figures: Path, out: Path) -> None:
+    """The Eulerian and Lagrangian corrections over phi_f at 9 d_p (model B, n_p = 1), one
+    line with its 95 % intervals per realization, each group in its own colour."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    colours = ("tab:blue", "tab:orange", "tab:green")
+    for (name, base), colour in zip(GROUPS.items(), colours, strict=True):
+        for k, run in enumerate(group_runs(figures, base)):
+            found = files(figures, run.scene)
+            assert found is not None
+            corr = pd.read_csv(found[1])
+            for ax, method in zip(axes, METHODS, strict=True):
+                sel = corr[
+                    (corr.form == "B")
+                    & (corr.n_p == 1)
+                    & (corr.filter_dp == 9.0)
+                    & (corr.method == method)
+                    & corr.reliable
+                ].sort_values("phi_lo")
+                if sel.empty:
+                    continue
+                x = 0.5 * (sel.phi_lo + sel.phi_hi)
+                ax.errorbar(x, sel.ratio, yerr=[sel.ratio - sel.ratio_lo, sel.ratio_hi - sel.ratio],
+                            color=colour, lw=0.8, capsize=2, alpha=0.8,
+                            label=f"{name}" if k == 0 else None)  # fmt: skip
+    found = files(figures, JUDGE)
+    if found is not None:
+        corr = pd.read_csv(found[1])
+        for ax, method in zip(axes, METHODS, strict=True):
+            sel = corr[(corr.form == "B") & (corr.n_p == 1) & (corr.filter_dp == 9.0)
+                       & (corr.method == method) & corr.reliable].sort_values("phi_lo")  # fmt: skip
+            ax.errorbar(0.5 * (sel.phi_lo + sel.phi_hi), sel.ratio,
+                        yerr=[sel.ratio - sel.ratio_lo, sel.ratio_hi - sel.ratio], color="k",
+                        ls="--", lw=1.2, capsize=2, label=f"{JUDGE} (DPMFoam)")  # fmt: skip
+    for ax, method in zip(axes, METHODS, strict=True):
+        ax.set_title(f"{method.capitalize()}, 9 d_p (reliable bins, 95 % intervals)")
+        ax.set_xlabel("filtered solid fraction")
+        ax.axvline(0.1, color="0.7", lw=0.5)
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("filtered drag correction (Wen & Yu B)")
+    axes[0].legend(title="clusters-small, one line per packing seed")
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+
+
+def against(run: Run, stats: tuple[float, float, int], q: str) -> str:
+    """``run``'s value of ``q`` and how many between-run sds of a group it lies from the
+    group's mean, the group's own mean uncertain too: (x - mean) / (sd sqrt(1 + 1/n))."""
+    mean, sd, n = stats
+    z = (run.values[q] - mean) / (sd * math.sqrt(1 + 1 / n)) if sd > 0 else math.nan
+    return f"{fmt(q, run.values[q])} ({z:+.1f})"
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--figures", type=Path, default=ROOT / "bench" / "figures")
     ap.add_argument("--copy", type=Path, default=None, metavar="RESULTS")
+    ap.add_argument("--plot", type=Path, default=None, metavar="PNG", help="draw the curves")
     args = ap.parse_args(argv)
     if args.copy is not None:
         copied = copy(args.copy, args.figures)
         print(f"# copied {', '.join(copied) or 'nothing'}", file=sys.stderr)
+    if args.plot is not None:
+        plot(args.figures, args.plot)
     print("# corrections: model B, n_p = 1, phi_f bin holding <phi> = 0.1; * = unreliable bin")
     group_stats = {}
     for name, base in GROUPS.items():
         runs = group_runs(args.figures, base)
-        if not runs:
+        if not runs and name == "scene":
             raise SystemExit(f"no committed run of {base} under {args.figures}")
-        group_stats[name] = describe_group(f"{name} ({base})", runs)
-    (a_name, a), (b_name, b) = group_stats.items()
-    print(f"== {b_name} minus {a_name}: difference of the means (Welch standard error)")
-    for q in quantities():
-        (ma, sa, na), (mb, sb, nb) = a[q], b[q]
-        se = math.sqrt(sa**2 / na + sb**2 / nb) if na > 1 and nb > 1 else math.nan
-        if se > 0:
-            print(f"   {q}: {mb - ma:+.3f} ({(mb - ma) / se:+.1f} standard errors)")
-        else:  # one run in a group, or none of the runs differ
-            print(f"   {q}: {mb - ma:+.3f} (no spread between runs to set it against)")
+        if not runs:
+            continue
+        group_stats[name] = describe_group(f"{name} ({base})", runs, args.figures)
+    (a_name, a), *others = group_stats.items()
+    for b_name, b in others:
+        print(f"== {b_name} minus {a_name}: difference of the means (Welch standard error)")
+        for q in quantities():
+            (ma, sa, na), (mb, sb, nb) = a[q], b[q]
+            se = math.sqrt(sa**2 / na + sb**2 / nb) if na > 1 and nb > 1 else math.nan
+            if se > 0:
+                print(f"   {q}: {mb - ma:+.3f} ({(mb - ma) / se:+.1f} standard errors)")
+            else:  # one run in a group, or none of the runs differ
+                print(f"   {q}: {mb - ma:+.3f} (no spread between runs to set it against)")
     print(f"== single runs against the {a_name}'s realizations: value (between-run sds away)")
     singles = [(s, files(args.figures, s)) for s in (*CONTROLS, JUDGE)]
     singles = [(s, read_run(*f, s, 1)) for s, f in singles if f]
     print("   " + " | ".join(s.removeprefix("clusters-small-") for s, _ in singles))
     for q in quantities():
-        mean, sd, n = a[q]
-        parts = []
-        for _, run in singles:
-            z = (run.values[q] - mean) / (sd * math.sqrt(1 + 1 / n)) if sd > 0 else math.nan
-            parts.append(f"{fmt(q, run.values[q])} ({z:+.1f})")
-        print(f"   {q}: " + " | ".join(parts))
+        print(f"   {q}: " + " | ".join(against(run, a[q], q) for _, run in singles))
+    judge = next((run for s, run in singles if s == JUDGE), None)
+    if judge is not None:
+        print(f"== {JUDGE} (DEM) against each group's realizations: value (between-run sds away)")
+        print("   " + " | ".join(group_stats))
+        for q in quantities():
+            print(f"   {q}: " + " | ".join(against(judge, st[q], q) for st in group_stats.values()))
     return 0
 
 

@@ -102,6 +102,7 @@ def _run(*args: str) -> str:
         ("grid_dependence.py", [], "grid_dependence.txt"),
         # the grid controls' files sit beside these scripts' inputs: neither takes them up
         ("psolid_controls.py", [], "psolid_controls.txt"),
+        ("realizations.py", [], "realizations.txt"),
         (
             "tradeoff_kappa.py",
             ["--from-copies", "bench/figures/clusters_tradeoff"],

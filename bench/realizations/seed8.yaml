@@ -1,0 +1,6 @@
+# A realization of clusters-small: the same scene from another LIGGGHTS packing (solver.seed 8;
+# the scene's own run is seed 1), so another trajectory of the same chaotic flow.
+#   .venv/bin/snakemake -c2 --configfile config/scenes/clusters-small.yaml bench/realizations/seed8.yaml
+# bench/realizations.py sets the realizations side by side (results/clusters-small-seed8/).
+scene: clusters-small-seed8
+solver: {seed: 8}
