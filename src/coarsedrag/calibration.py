@@ -11,8 +11,9 @@ the model's wall time to this machine. The case is packed at random (numpy), not
 LIGGGHTS: the stepping cost does not depend on how the particles were placed.
 
 What it cannot see: a suspension that clusters costs more per step than the homogeneous
-start it measures (the `clusters` run's per-step record: 1.1-1.2 CPU-s per step at the
-start, 1.1-2.4 once clustered), and a machine whose speed changes in spells during the run.
+start it measures (the `clusters` run's per-step record: 1.1-1.2 CPU-s per step and rank in
+its first two legs, 1.0-2.4 in the halves of its legs after 10 tau_p), and a machine whose
+speed changes in spells during the run.
 """
 
 from __future__ import annotations
