@@ -43,15 +43,34 @@ import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = "d50_phi0.100"
-GROUPS = {
-    "scene": "clusters-small",
-    "limiter off": "clusters-small-nolimit",
-    "pSolid 0.6 Pa": "clusters-small-psolid0p6",
-}
-CONTROLS = ("clusters-small-psolid0p3", "clusters-small-psolid1")
-JUDGE = "clusters-dem"
-WIDTHS = (9.0, 15.0)
 METHODS = ("eulerian", "lagrangian")
+
+
+@dataclass(frozen=True)
+class Box:
+    """One box's realizations: its groups (name -> base scene), the filter widths [d_p]
+    whose corrections are compared, whether its kappa is, its single-run controls and judge."""
+
+    groups: dict[str, str]
+    widths: tuple[float, ...]
+    kappa: bool = False
+    controls: tuple[str, ...] = ()
+    judge: str | None = None
+
+
+BOXES = (
+    Box(
+        {
+            "scene": "clusters-small",
+            "limiter off": "clusters-small-nolimit",
+            "pSolid 0.6 Pa": "clusters-small-psolid0p6",
+        },
+        (9.0, 15.0),
+        controls=("clusters-small-psolid0p3", "clusters-small-psolid1"),
+        judge="clusters-dem",
+    ),
+    Box({"scene": "clusters-2l"}, (9.0, 15.0, 21.0), kappa=True),
+)
 
 
 @dataclass
@@ -63,13 +82,14 @@ class Run:
     reliable: dict[str, bool] = field(default_factory=dict)
 
 
-def quantities() -> list[str]:
+def quantities(box: Box) -> list[str]:
     het = ["std/Poisson 3 cells", "std/Poisson 5 cells", "structure across", "slip / Wen & Yu"]
-    corr = [f"{m} {w:g} d_p" for m in METHODS for w in WIDTHS]
-    return [*het, "drag / weight", *corr]
+    corr = [f"{m} {w:g} d_p" for m in METHODS for w in box.widths]
+    kappa = [f"kappa {m}" for m in METHODS] if box.kappa else []
+    return [*het, "drag / weight", *corr, *kappa]
 
 
-def read_run(check_file: Path, table_file: Path, scene: str, seed: int) -> Run:
+def read_run(check_file: Path, table_file: Path, scene: str, seed: int, box: Box) -> Run:
     check = json.loads(check_file.read_text())
     het = check["heterogeneity"]
     run = Run(scene, seed)
@@ -86,7 +106,7 @@ def read_run(check_file: Path, table_file: Path, scene: str, seed: int) -> Run:
         & (corr.n_p == 1)
         & (corr.phi_lo <= 0.1)
         & (corr.phi_hi > 0.1)
-        & corr.filter_dp.isin(WIDTHS)
+        & corr.filter_dp.isin(box.widths)
         & corr.method.isin(METHODS)
     ]
     for r in sel.itertuples():
@@ -94,7 +114,14 @@ def read_run(check_file: Path, table_file: Path, scene: str, seed: int) -> Run:
         run.values[key] = float(r.ratio)
         run.intervals[key] = (float(r.ratio_lo), float(r.ratio_hi))
         run.reliable[key] = bool(r.reliable)
-    missing = [q for q in quantities() if q not in run.values]
+    if box.kappa:  # kappa (form B, n_p = 1, not baseline-divided) beside the table
+        kap = pd.read_csv(table_file.with_name(table_file.name.replace("_corrections", "_kappa")))
+        kap = kap[(kap.form == "B") & (kap.n_p == 1) & ~kap.baseline_divided]
+        for r in kap[kap.method.isin(METHODS)].itertuples():
+            run.values[f"kappa {r.method}"] = float(r.kappa)
+            run.intervals[f"kappa {r.method}"] = (float(r.kappa_lo), float(r.kappa_hi))
+            run.reliable[f"kappa {r.method}"] = True
+    missing = [q for q in quantities(box) if q not in run.values]
     if missing:
         raise SystemExit(f"{table_file}: no row for {', '.join(missing)}")
     return run
@@ -117,7 +144,7 @@ def seed_of(scene: str, base: str) -> int | None:
     return int(m.group(1)) if m else None
 
 
-def group_runs(figures: Path, base: str) -> list[Run]:
+def group_runs(figures: Path, base: str, box: Box) -> list[Run]:
     scenes = {base}
     for d in (figures / "realizations", figures):
         scenes |= {
@@ -128,7 +155,7 @@ def group_runs(figures: Path, base: str) -> list[Run]:
         seed = seed_of(scene, base)
         found = files(figures, scene)
         if seed is not None and found:
-            runs.append(read_run(*found, scene, seed))
+            runs.append(read_run(*found, scene, seed, box))
     return sorted(runs, key=lambda r: r.seed)
 
 
@@ -136,7 +163,7 @@ def copy(results: Path, figures: Path) -> list[str]:
     out = figures / "realizations"
     out.mkdir(parents=True, exist_ok=True)
     copied = []
-    for base in GROUPS.values():
+    for base in (b for box in BOXES for b in box.groups.values()):
         for res in sorted(results.glob(f"{base}-seed*")):
             check = res / "checks" / f"{CASE}.json"
             table = res / "analysis" / "corrections.csv"
@@ -144,6 +171,8 @@ def copy(results: Path, figures: Path) -> list[str]:
                 continue
             shutil.copy(check, out / f"{res.name}_{CASE}.json")
             shutil.copy(table, out / f"{res.name}_corrections.csv")
+            if (kappa := res / "analysis" / "kappa.csv").is_file():
+                shutil.copy(kappa, out / f"{res.name}_kappa.csv")
             bench = res / "benchmarks" / "simulate" / f"{CASE}.chunk1.tsv"
             if bench.is_file():  # the solver job's wall time (Snakemake's benchmark)
                 shutil.copy(bench, out / f"{res.name}_benchmark.tsv")
@@ -152,16 +181,16 @@ def copy(results: Path, figures: Path) -> list[str]:
 
 
 def fmt(q: str, v: float) -> str:
-    return f"{v:.3f}" if q.startswith(METHODS) or q == "drag / weight" else f"{v:.2f}"
+    return f"{v:.3f}" if q.startswith((*METHODS, "kappa")) or q == "drag / weight" else f"{v:.2f}"
 
 
 def describe_group(
-    name: str, runs: list[Run], figures: Path
+    name: str, runs: list[Run], figures: Path, box: Box
 ) -> dict[str, tuple[float, float, int]]:
     """Print the group's runs and its statistics; return quantity -> (mean, sd, n)."""
     print(f"== {name}: {len(runs)} realization(s), seeds {', '.join(str(r.seed) for r in runs)}")
     stats = {}
-    for q in quantities():
+    for q in quantities(box):
         vals = np.array([r.values[q] for r in runs])
         per_run = []
         for r in runs:
@@ -203,9 +232,10 @@ def describe_group(
     return stats
 
 
-def plot(figures: Path, out: Path) -> None:
+def plot(figures: Path, out: Path, box: Box = BOXES[0]) -> None:
     """The Eulerian and Lagrangian corrections over phi_f at 9 d_p (model B, n_p = 1), one
-    line with its 95 % intervals per realization, each group in its own colour."""
+    line with its 95 % intervals per realization of ``box``, each group in its own colour,
+    and its judge's."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -213,8 +243,8 @@ def plot(figures: Path, out: Path) -> None:
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
     colours = ("tab:blue", "tab:orange", "tab:green")
-    for (name, base), colour in zip(GROUPS.items(), colours, strict=True):
-        for k, run in enumerate(group_runs(figures, base)):
+    for (name, base), colour in zip(box.groups.items(), colours, strict=True):
+        for k, run in enumerate(group_runs(figures, base, box)):
             found = files(figures, run.scene)
             assert found is not None
             corr = pd.read_csv(found[1])
@@ -232,7 +262,7 @@ def plot(figures: Path, out: Path) -> None:
                 ax.errorbar(x, sel.ratio, yerr=[sel.ratio - sel.ratio_lo, sel.ratio_hi - sel.ratio],
                             color=colour, lw=0.8, capsize=2, alpha=0.8,
                             label=f"{name}" if k == 0 else None)  # fmt: skip
-    found = files(figures, JUDGE)
+    found = files(figures, box.judge) if box.judge else None
     if found is not None:
         corr = pd.read_csv(found[1])
         for ax, method in zip(axes, METHODS, strict=True):
@@ -240,7 +270,7 @@ def plot(figures: Path, out: Path) -> None:
                        & (corr.method == method) & corr.reliable].sort_values("phi_lo")  # fmt: skip
             ax.errorbar(0.5 * (sel.phi_lo + sel.phi_hi), sel.ratio,
                         yerr=[sel.ratio - sel.ratio_lo, sel.ratio_hi - sel.ratio], color="k",
-                        ls="--", lw=1.2, capsize=2, label=f"{JUDGE} (DPMFoam)")  # fmt: skip
+                        ls="--", lw=1.2, capsize=2, label=f"{box.judge} (DPMFoam)")  # fmt: skip
     for ax, method in zip(axes, METHODS, strict=True):
         ax.set_title(f"{method.capitalize()}, 9 d_p (reliable bins, 95 % intervals)")
         ax.set_xlabel("filtered solid fraction")
@@ -251,6 +281,45 @@ def plot(figures: Path, out: Path) -> None:
     fig.tight_layout()
     fig.savefig(out, dpi=120)
     plt.close(fig)
+
+
+def describe_box(box: Box, figures: Path) -> None:
+    """Print one box's groups, each control group against its scene group, its single-run
+    controls against the scene group and its judge against every group."""
+    group_stats = {}
+    for name, base in box.groups.items():
+        runs = group_runs(figures, base, box)
+        if not runs and name == "scene":
+            print(f"== {base}: no committed run")
+            return
+        if not runs:
+            continue
+        group_stats[name] = describe_group(f"{name} ({base})", runs, figures, box)
+    (a_name, a), *others = group_stats.items()
+    for b_name, b in others:
+        print(f"== {b_name} minus {a_name}: difference of the means (Welch standard error)")
+        for q in quantities(box):
+            (ma, sa, na), (mb, sb, nb) = a[q], b[q]
+            se = math.sqrt(sa**2 / na + sb**2 / nb) if na > 1 and nb > 1 else math.nan
+            if se > 0:
+                print(f"   {q}: {mb - ma:+.3f} ({(mb - ma) / se:+.1f} standard errors)")
+            else:  # one run in a group, or none of the runs differ
+                print(f"   {q}: {mb - ma:+.3f} (no spread between runs to set it against)")
+    singles = [(s, files(figures, s)) for s in (*box.controls, *[box.judge] * bool(box.judge))]
+    singles = [(s, read_run(*f, s, 1, box)) for s, f in singles if f]
+    if singles:
+        print(f"== single runs against the {a_name}'s realizations: value (between-run sds away)")
+        print("   " + " | ".join(s.removeprefix("clusters-small-") for s, _ in singles))
+        for q in quantities(box):
+            print(f"   {q}: " + " | ".join(against(run, a[q], q) for _, run in singles))
+    judge = next((run for s, run in singles if s == box.judge), None)
+    if judge is not None:
+        print(
+            f"== {box.judge} (DEM) against each group's realizations: value (between-run sds away)"
+        )
+        print("   " + " | ".join(group_stats))
+        for q in quantities(box):
+            print(f"   {q}: " + " | ".join(against(judge, st[q], q) for st in group_stats.values()))
 
 
 def against(run: Run, stats: tuple[float, float, int], q: str) -> str:
@@ -273,36 +342,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.plot is not None:
         plot(args.figures, args.plot)
     print("# corrections: model B, n_p = 1, phi_f bin holding <phi> = 0.1; * = unreliable bin")
-    group_stats = {}
-    for name, base in GROUPS.items():
-        runs = group_runs(args.figures, base)
-        if not runs and name == "scene":
-            raise SystemExit(f"no committed run of {base} under {args.figures}")
-        if not runs:
-            continue
-        group_stats[name] = describe_group(f"{name} ({base})", runs, args.figures)
-    (a_name, a), *others = group_stats.items()
-    for b_name, b in others:
-        print(f"== {b_name} minus {a_name}: difference of the means (Welch standard error)")
-        for q in quantities():
-            (ma, sa, na), (mb, sb, nb) = a[q], b[q]
-            se = math.sqrt(sa**2 / na + sb**2 / nb) if na > 1 and nb > 1 else math.nan
-            if se > 0:
-                print(f"   {q}: {mb - ma:+.3f} ({(mb - ma) / se:+.1f} standard errors)")
-            else:  # one run in a group, or none of the runs differ
-                print(f"   {q}: {mb - ma:+.3f} (no spread between runs to set it against)")
-    print(f"== single runs against the {a_name}'s realizations: value (between-run sds away)")
-    singles = [(s, files(args.figures, s)) for s in (*CONTROLS, JUDGE)]
-    singles = [(s, read_run(*f, s, 1)) for s, f in singles if f]
-    print("   " + " | ".join(s.removeprefix("clusters-small-") for s, _ in singles))
-    for q in quantities():
-        print(f"   {q}: " + " | ".join(against(run, a[q], q) for _, run in singles))
-    judge = next((run for s, run in singles if s == JUDGE), None)
-    if judge is not None:
-        print(f"== {JUDGE} (DEM) against each group's realizations: value (between-run sds away)")
-        print("   " + " | ".join(group_stats))
-        for q in quantities():
-            print(f"   {q}: " + " | ".join(against(judge, st[q], q) for st in group_stats.values()))
+    for box in BOXES:
+        describe_box(box, args.figures)
     return 0
 
 

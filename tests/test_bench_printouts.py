@@ -420,7 +420,9 @@ def test_tradeoff_kappa_sets_a_variants_solver_run_beside_the_cost_model(tmp_pat
     assert "without its 1.5 safety factor 2 s in 6 steps: measured/model 2.00 (steps 0.50)" in line
 
 
-def _realization(figures: Path, scene: str, eulerian_9: float, half: float = 0.05) -> None:
+def _realization(
+    figures: Path, scene: str, eulerian_9: float, half: float = 0.05, kappa: float | None = None
+) -> None:
     """A committed run's case check and correction table as bench/realizations.py reads them:
     every quantity 1 but the Eulerian correction at 9 d_p, ``eulerian_9`` +- ``half``."""
     import json
@@ -444,11 +446,28 @@ def _realization(figures: Path, scene: str, eulerian_9: float, half: float = 0.0
             ratio_hi=r + half,
         )  # fmt: skip
         for m in ("eulerian", "lagrangian")
-        for w in (9.0, 15.0)
+        for w in (9.0, 15.0, 21.0)
         for r in [eulerian_9 if (m, w) == ("eulerian", 9.0) else 1.0]
     ]
     rows.append({**rows[0], "phi_lo": 0.12, "phi_hi": 0.14, "ratio": 9.0})  # another bin
     pd.DataFrame(rows).to_csv(figures / f"{scene}_corrections.csv", index=False)
+    if kappa is not None:  # kappa of both methods, +- 0.1; other forms and divided rows: 0
+        pd.DataFrame(
+            [
+                dict(
+                    method=m,
+                    form=f,
+                    n_p=1,
+                    baseline_divided=d,
+                    kappa=kappa if (f, d) == ("B", False) else 0.0,
+                    kappa_lo=kappa - 0.1,
+                    kappa_hi=kappa + 0.1,
+                )
+                for m in ("eulerian", "lagrangian")
+                for f in ("A", "B")
+                for d in (False, True)
+            ]
+        ).to_csv(figures / f"{scene}_kappa.csv", index=False)
 
 
 def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp_path):
@@ -474,3 +493,15 @@ def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp
     assert "   drag / weight: +0.000 (no spread between runs to set it against)" in out
     # psolid1 against the scene: (0.8 - 0.5) / (0.1 sqrt(4 / 3)) = 2.6 sds
     assert "   eulerian 9 d_p: 0.800 (+2.6)" in out
+    assert "== clusters-2l: no committed run" in out
+    # a box with a kappa reads it (form B, not baseline-divided) with its interval
+    _realization(tmp_path, "clusters-2l", 0.5, kappa=2.0)
+    _realization(tmp_path / "realizations", "clusters-2l-seed2", 0.5, kappa=3.0)
+    out = _run("bench/realizations.py", "--figures", str(tmp_path)).splitlines()
+    assert "== scene (clusters-2l): 2 realization(s), seeds 1, 2" in out
+    line = next(x for x in out if x.startswith("   kappa eulerian: 2.000 [1.900, 2.100]; 3.000"))
+    # sd 0.707 against a half-width of 0.1: 13.86; neither interval holds the other's value
+    assert line.endswith(
+        "| mean 2.500, sd between runs 0.707, mean 95 % half-width 0.100, "
+        "sd / (half-width / 1.96) 13.86; 0 of 2 intervals hold the others' mean"
+    )
