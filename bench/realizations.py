@@ -17,14 +17,18 @@ itself), so it is reproducible from the repository alone. No solver runs.
 
 Per run: the heterogeneity over its snapshots (means over them of the std of phi after 3- and
 5-cell filters over the Poisson value, the noise-removed structure length across gravity, the
-slip over Wen & Yu's), the drag over the buoyant weight, and the Eulerian and Lagrangian
-corrections (model B, n_p = 1) in the phi_f bin holding <phi> = 0.1 at 9 and 15 d_p with their
-95 % intervals. Per group: the mean over its runs, the sample sd between them, the mean 95 %
-half-width within a run and their ratio sd / (half-width / 1.96): about 1 where a run's
-interval is as wide as the spread between runs, above 1 where it understates it; and how
-many runs' intervals hold the mean of the other runs. Each control group against the
-scene's: the difference of the means with Welch's standard error. A single-run control
-against the scene's group: (value - mean) / (sd sqrt(1 + 1/n)), in between-run sds.
+slip over Wen & Yu's), the drag over the buoyant weight, the Eulerian and Lagrangian
+corrections (model B, n_p = 1) in the phi_f bin holding <phi> = 0.1 at the box's widths with
+their 95 % intervals, and for a box with one kappa (form B). Per group: the mean over its runs,
+the sample sd between them, the root-mean-square 95 % half-width within a run and their ratio
+sd / (half-width / 1.96) with its chi-square 95 % range: about 1 where a run's interval is as
+wide as the spread between runs, above 1 where it understates it; and how many runs'
+intervals hold the mean of the other runs (for honest intervals about 93 % of them at n = 9,
+91 % at n = 4: the others' mean is uncertain too). Each control group against the scene's:
+the difference of the means with Welch's standard error (the groups share packing seeds, so
+this takes the runs to have decorrelated from their start by the snapshots, 21 tau_p on). A
+single run (a control, DEM) against a group: (value - mean) / (sd sqrt(1 + 1/n)), in
+prediction sds, Student's t with n - 1 degrees of freedom.
 """
 
 from __future__ import annotations
@@ -40,6 +44,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from scipy.stats import chi2 as stats_chi2
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = "d50_phi0.100"
@@ -111,6 +116,8 @@ def read_run(check_file: Path, table_file: Path, scene: str, seed: int, box: Box
     ]
     for r in sel.itertuples():
         key = f"{r.method} {r.filter_dp:g} d_p"
+        if key in run.values:
+            raise SystemExit(f"{table_file}: more than one row for {key} at phi_f 0.1")
         run.values[key] = float(r.ratio)
         run.intervals[key] = (float(r.ratio_lo), float(r.ratio_hi))
         run.reliable[key] = bool(r.reliable)
@@ -207,7 +214,15 @@ def describe_group(
         if n > 1:
             line += f", sd between runs {sd:.3f}"
         if q in runs[0].intervals and n > 1:
-            half = float(np.mean([(r.intervals[q][1] - r.intervals[q][0]) / 2 for r in runs]))
+            # the within-run sd each interval implies (half-width / 1.96), pooled as the
+            # root mean square: the spread between runs an honest interval predicts
+            halves = np.array([(r.intervals[q][1] - r.intervals[q][0]) / 2 for r in runs])
+            half = float(np.sqrt(np.mean(halves**2)))
+            ratio = sd / (half / 1.96)
+            # chi-square: (n - 1) sd^2 / sigma^2 ~ chi2(n - 1), so the ratio's 95 % range
+            lo_r, hi_r = (
+                ratio * math.sqrt((n - 1) / stats_chi2.ppf(p, n - 1)) for p in (0.975, 0.025)
+            )
             held = sum(
                 r.intervals[q][0]
                 <= np.mean([o.values[q] for o in runs if o is not r])
@@ -215,8 +230,9 @@ def describe_group(
                 for r in runs
             )
             line += (
-                f", mean 95 % half-width {half:.3f}, sd / (half-width / 1.96) "
-                f"{sd / (half / 1.96):.2f}; {held} of {n} intervals hold the others' mean"
+                f", rms 95 % half-width {half:.3f}, sd / (half-width / 1.96) "
+                f"{ratio:.2f} (95 %: {lo_r:.2f}-{hi_r:.2f}); {held} of {n} intervals hold the "
+                "others' mean"
             )
         print(line)
     walls = {
@@ -308,14 +324,14 @@ def describe_box(box: Box, figures: Path) -> None:
     singles = [(s, files(figures, s)) for s in (*box.controls, *[box.judge] * bool(box.judge))]
     singles = [(s, read_run(*f, s, 1, box)) for s, f in singles if f]
     if singles:
-        print(f"== single runs against the {a_name}'s realizations: value (between-run sds away)")
+        print(f"== single runs against the {a_name}'s realizations: value (prediction sds away)")
         print("   " + " | ".join(s.removeprefix("clusters-small-") for s, _ in singles))
         for q in quantities(box):
             print(f"   {q}: " + " | ".join(against(run, a[q], q) for _, run in singles))
     judge = next((run for s, run in singles if s == box.judge), None)
     if judge is not None:
         print(
-            f"== {box.judge} (DEM) against each group's realizations: value (between-run sds away)"
+            f"== {box.judge} (DEM) against each group's realizations: value (prediction sds away)"
         )
         print("   " + " | ".join(group_stats))
         for q in quantities(box):
@@ -323,8 +339,9 @@ def describe_box(box: Box, figures: Path) -> None:
 
 
 def against(run: Run, stats: tuple[float, float, int], q: str) -> str:
-    """``run``'s value of ``q`` and how many between-run sds of a group it lies from the
-    group's mean, the group's own mean uncertain too: (x - mean) / (sd sqrt(1 + 1/n))."""
+    """``run``'s value of ``q`` and how many prediction sds of a group it lies from the
+    group's mean (a new run's spread about a mean itself uncertain): (x - mean) / (sd
+    sqrt(1 + 1/n)), which follows Student's t with n - 1 degrees of freedom."""
     mean, sd, n = stats
     z = (run.values[q] - mean) / (sd * math.sqrt(1 + 1 / n)) if sd > 0 else math.nan
     return f"{fmt(q, run.values[q])} ({z:+.1f})"

@@ -421,7 +421,12 @@ def test_tradeoff_kappa_sets_a_variants_solver_run_beside_the_cost_model(tmp_pat
 
 
 def _realization(
-    figures: Path, scene: str, eulerian_9: float, half: float = 0.05, kappa: float | None = None
+    figures: Path,
+    scene: str,
+    eulerian_9: float,
+    half: float = 0.05,
+    kappa: float | None = None,
+    reliable: bool = True,
 ) -> None:
     """A committed run's case check and correction table as bench/realizations.py reads them:
     every quantity 1 but the Eulerian correction at 9 d_p, ``eulerian_9`` +- ``half``."""
@@ -450,6 +455,10 @@ def _realization(
         for r in [eulerian_9 if (m, w) == ("eulerian", 9.0) else 1.0]
     ]
     rows.append({**rows[0], "phi_lo": 0.12, "phi_hi": 0.14, "ratio": 9.0})  # another bin
+    rows.append({**rows[0], "form": "A", "ratio": 9.0})  # the other drag form
+    rows.append({**rows[0], "n_p": 8, "ratio": 9.0})  # parcels
+    for r in rows:
+        r["reliable"] = reliable
     pd.DataFrame(rows).to_csv(figures / f"{scene}_corrections.csv", index=False)
     if kappa is not None:  # kappa of both methods, +- 0.1; other forms and divided rows: 0
         pd.DataFrame(
@@ -473,8 +482,8 @@ def _realization(
 def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp_path):
     (tmp_path / "realizations").mkdir()
     _realization(tmp_path, "clusters-small", 0.40)
-    _realization(tmp_path / "realizations", "clusters-small-seed2", 0.50)
-    _realization(tmp_path / "realizations", "clusters-small-seed3", 0.60)
+    _realization(tmp_path / "realizations", "clusters-small-seed2", 0.44)
+    _realization(tmp_path / "realizations", "clusters-small-seed3", 0.60, reliable=False)
     _realization(tmp_path, "clusters-small-nolimit", 0.60)
     _realization(tmp_path / "realizations", "clusters-small-nolimit-seed2", 0.70)
     _realization(tmp_path / "realizations", "clusters-small-other", 5.0)  # not a seed: left out
@@ -482,16 +491,18 @@ def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp
     out = _run("bench/realizations.py", "--figures", str(tmp_path)).splitlines()
     assert out[1] == "== scene (clusters-small): 3 realization(s), seeds 1, 2, 3"
     line = next(x for x in out if x.startswith("   eulerian 9 d_p: 0.400"))
-    # sd 0.1 between runs against a half-width of 0.05 (sd 0.0255): 3.92; only the middle
-    # run's interval holds the mean of the other two
+    assert "0.400 [0.350, 0.450]; 0.440 [0.390, 0.490]; 0.600 [0.550, 0.650]* |" in line
+    # sd 0.106 between runs against a half-width of 0.05 (sd 0.0255): 4.15, its chi-square
+    # range over 2 degrees of freedom 2.16-26.07; no run's interval holds the mean of the
+    # other two (the 0.44 run's would hold the mean of all three, 0.48)
     assert line.endswith(
-        "| mean 0.500, sd between runs 0.100, mean 95 % half-width 0.050, "
-        "sd / (half-width / 1.96) 3.92; 1 of 3 intervals hold the others' mean"
+        "| mean 0.480, sd between runs 0.106, rms 95 % half-width 0.050, "
+        "sd / (half-width / 1.96) 4.15 (95 %: 2.16-26.07); 0 of 3 intervals hold the others' mean"
     )
-    # Welch: 0.65 - 0.5 over sqrt(0.01 / 3 + 0.005 / 2) = 0.0764
-    assert "   eulerian 9 d_p: +0.150 (+2.0 standard errors)" in out
+    # Welch: 0.65 - 0.48 over sqrt(0.0112 / 3 + 0.005 / 2) = 0.0790
+    assert "   eulerian 9 d_p: +0.170 (+2.2 standard errors)" in out
     assert "   drag / weight: +0.000 (no spread between runs to set it against)" in out
-    # psolid1 against the scene: (0.8 - 0.5) / (0.1 sqrt(4 / 3)) = 2.6 sds
+    # psolid1 against the scene: (0.8 - 0.48) / (0.106 sqrt(4 / 3)) = 2.6 prediction sds
     assert "   eulerian 9 d_p: 0.800 (+2.6)" in out
     assert "== clusters-2l: no committed run" in out
     # a box with a kappa reads it (form B, not baseline-divided) with its interval
@@ -502,6 +513,6 @@ def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp
     line = next(x for x in out if x.startswith("   kappa eulerian: 2.000 [1.900, 2.100]; 3.000"))
     # sd 0.707 against a half-width of 0.1: 13.86; neither interval holds the other's value
     assert line.endswith(
-        "| mean 2.500, sd between runs 0.707, mean 95 % half-width 0.100, "
-        "sd / (half-width / 1.96) 13.86; 0 of 2 intervals hold the others' mean"
+        "| mean 2.500, sd between runs 0.707, rms 95 % half-width 0.100, sd / (half-width / 1.96)"
+        " 13.86 (95 %: 6.18-442.25); 0 of 2 intervals hold the others' mean"
     )

@@ -4,7 +4,6 @@ beside the cost model's figure for the same steps."""
 from __future__ import annotations
 
 import io
-import math
 import subprocess
 import sys
 from pathlib import Path
@@ -41,12 +40,11 @@ def test_measure_runs_the_steps_asked_for_with_the_scenes_ranks(tmp_path, backen
         assert m.subcycles == 1.0
     else:  # DPMFoam's own sub-cycles from rest: counted, at most what a clustered run takes
         assert 1.0 <= m.subcycles <= plan.plan_case(case, cfg).foam_subcycles
-    # the model's figure for the same steps, per rank, from the cost section
-    par = cfg["cost"]
-    core = cost.particle_step_s(par, backend) * case.n_particles * m.subcycles + par[
-        "cfd_cell_step_s"
-    ] * math.prod(case.shape)
-    assert m.model_per_step == pytest.approx(core / m.tasks)
+    # the ranks it ran on: the decomposed run's processor directories
+    assert len(list((tmp_path / "run").glob("processor*"))) == m.tasks == 2
+    if backend == "mppic":  # one particle step per fluid step: the model's own per-step cost
+        est = cost.estimate_case(case, cfg)
+        assert m.model_per_step == pytest.approx(est.core_hours * 3600 / est.cfd_steps / m.tasks)
 
 
 def test_measure_refuses_what_it_cannot_run(tmp_path):
@@ -70,6 +68,16 @@ def test_the_models_wall_time_is_scaled_by_the_measured_ratio():
     base = est.wall_hours / safety
     assert "0.6 CPU-s per step and rank against the model's 0.2 (3.00x" in text
     assert f"would be {base * 3:.3g} here now, {base * 3 * safety:.3g} with it" in text
+
+
+def test_the_cli_refuses_bad_steps_and_backends_before_printing_anything():
+    for args, message in (
+        (["--steps", "3"], "--steps needs --measure"),
+        (["--measure", "--steps", "0"], "--steps must be at least 1, not 0"),
+    ):
+        r = subprocess.run([sys.executable, "-m", "coarsedrag.cli", "cost", "smoke", *args],
+                           capture_output=True, text=True, cwd=ROOT)  # fmt: skip
+        assert r.returncode != 0 and message in r.stderr and r.stdout == ""
 
 
 @needs_openfoam

@@ -42,7 +42,7 @@ class Measurement:
     cpu_per_step: float  # the master rank's CPU-s per fluid step
     model_per_step: float  # the model's core-s per fluid step and rank, same sub-cycles
     subcycles: float  # DPMFoam's mean collision sub-cycles per measured step (1: MP-PIC)
-    wall_s: float  # the whole measurement, set-up and start-up included
+    wall_s: float  # the solver run's wall time: meshing, decomposition, start-up included
 
     @property
     def ratio(self) -> float:

@@ -121,6 +121,15 @@ def _cost(args: argparse.Namespace) -> int:
     if args.tasks is not None:
         cfg["solver"]["tasks"] = args.tasks
     cfg = config.validate(cfg, source=f"scene {args.scene}")
+    if args.steps is not None and not args.measure:
+        raise SystemExit("coarsedrag cost: --steps needs --measure")
+    if args.measure and (args.steps is not None and args.steps < 1):
+        raise SystemExit(f"coarsedrag cost: --steps must be at least 1, not {args.steps}")
+    if args.measure and cfg["backend"] not in ("dpmfoam", "mppic"):
+        raise SystemExit(
+            f"coarsedrag cost: --measure runs DPMFoam or MPPICFoam cases; scene {args.scene} "
+            f"has backend {cfg['backend']!r}"
+        )
     rows = cost.table(cfg)
     sys.stdout.write(
         cost.format_markdown(rows, cfg["cost"]["max_runtime_h"], cfg["cost"]["safety"])
@@ -135,7 +144,7 @@ def _cost(args: argparse.Namespace) -> int:
         print("# measured on this machine now (calibration.py: a homogeneous start; a")
         print("# clustered state costs more per step):")
         for case in config.cases(cfg):
-            steps = args.steps or calibration.default_steps(case, cfg)
+            steps = args.steps if args.steps is not None else calibration.default_steps(case, cfg)
             with tempfile.TemporaryDirectory(prefix=f"coarsedrag-measure-{case.name}-") as tmp:
                 m = calibration.measure(case, cfg, steps, Path(tmp))
             print(m.describe(cost.estimate_case(case, cfg), float(cfg["cost"]["safety"])))
