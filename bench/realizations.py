@@ -61,6 +61,7 @@ class Box:
     kappa: bool = False
     controls: tuple[str, ...] = ()
     judge: str | None = None
+    base_run: bool = True  # the scene's own committed run (seed 1) is one of its group
 
 
 BOXES = (
@@ -74,7 +75,16 @@ BOXES = (
         controls=("clusters-small-psolid0p3", "clusters-small-psolid1"),
         judge="clusters-dem",
     ),
-    Box({"scene": "clusters-2l"}, (9.0, 15.0, 21.0), kappa=True),
+    # clusters-2l's own run (2026-12-15) was made in one leg by the code of then; its seeds
+    # 2-5 restart every 200 steps from sorted parcels (the scene's settings since 2026-12-21):
+    # it is set beside them, not among them
+    Box(
+        {"seeds 2-5": "clusters-2l"},
+        (9.0, 15.0, 21.0),
+        kappa=True,
+        controls=("clusters-2l",),
+        base_run=False,
+    ),
 )
 
 
@@ -152,7 +162,7 @@ def seed_of(scene: str, base: str) -> int | None:
 
 
 def group_runs(figures: Path, base: str, box: Box) -> list[Run]:
-    scenes = {base}
+    scenes = {base} if box.base_run else set()
     for d in (figures / "realizations", figures):
         scenes |= {
             p.name.removesuffix(f"_{CASE}.json") for p in d.glob(f"{base}-seed*_{CASE}.json")
@@ -305,7 +315,7 @@ def describe_box(box: Box, figures: Path) -> None:
     group_stats = {}
     for name, base in box.groups.items():
         runs = group_runs(figures, base, box)
-        if not runs and name == "scene":
+        if not runs and base == next(iter(box.groups.values())):
             print(f"== {base}: no committed run")
             return
         if not runs:

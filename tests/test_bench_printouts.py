@@ -505,11 +505,15 @@ def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp
     # psolid1 against the scene: (0.8 - 0.48) / (0.106 sqrt(4 / 3)) = 2.6 prediction sds
     assert "   eulerian 9 d_p: 0.800 (+2.6)" in out
     assert "== clusters-2l: no committed run" in out
-    # a box with a kappa reads it (form B, not baseline-divided) with its interval
-    _realization(tmp_path, "clusters-2l", 0.5, kappa=2.0)
-    _realization(tmp_path / "realizations", "clusters-2l-seed2", 0.5, kappa=3.0)
+    # a box with a kappa reads it (form B, not baseline-divided) with its interval; the
+    # 2 L box's own run is set beside its seeds, not among them
+    _realization(tmp_path / "realizations", "clusters-2l-seed2", 0.5, kappa=2.0)
+    _realization(tmp_path / "realizations", "clusters-2l-seed3", 0.5, kappa=3.0)
+    _realization(tmp_path, "clusters-2l", 0.5, kappa=4.0)
     out = _run("bench/realizations.py", "--figures", str(tmp_path)).splitlines()
-    assert "== scene (clusters-2l): 2 realization(s), seeds 1, 2" in out
+    assert "== seeds 2-5 (clusters-2l): 2 realization(s), seeds 2, 3" in out
+    # (4 - 2.5) / (0.707 sqrt(3 / 2)) = 1.7 prediction sds
+    assert "   kappa eulerian: 4.000 (+1.7)" in out
     line = next(x for x in out if x.startswith("   kappa eulerian: 2.000 [1.900, 2.100]; 3.000"))
     # sd 0.707 against a half-width of 0.1: 13.86; neither interval holds the other's value
     assert line.endswith(
