@@ -19,7 +19,8 @@ Per run: the heterogeneity over its snapshots (means over them of the std of phi
 5-cell filters over the Poisson value, the noise-removed structure length across gravity, the
 slip over Wen & Yu's), the drag over the buoyant weight, the Eulerian and Lagrangian
 corrections (model B, n_p = 1) in the phi_f bin holding <phi> = 0.1 at the box's widths with
-their 95 % intervals, and for a box with one kappa (form B). Per group: the mean over its runs,
+their 95 % intervals, and for a box with one, its kappa (form B; raw and divided by the
+self-induced baseline, the one set beside the paper's). Per group: the mean over its runs,
 the sample sd between them, the root-mean-square 95 % half-width within a run and their ratio
 sd / (half-width / 1.96) with its chi-square 95 % range: about 1 where a run's interval is as
 wide as the spread between runs, above 1 where it understates it; and how many runs'
@@ -100,7 +101,7 @@ class Run:
 def quantities(box: Box) -> list[str]:
     het = ["std/Poisson 3 cells", "std/Poisson 5 cells", "structure across", "slip / Wen & Yu"]
     corr = [f"{m} {w:g} d_p" for m in METHODS for w in box.widths]
-    kappa = [f"kappa {m}" for m in METHODS] if box.kappa else []
+    kappa = [f"kappa {m}{d}" for d in ("", " divided") for m in METHODS] if box.kappa else []
     return [*het, "drag / weight", *corr, *kappa]
 
 
@@ -131,13 +132,16 @@ def read_run(check_file: Path, table_file: Path, scene: str, seed: int, box: Box
         run.values[key] = float(r.ratio)
         run.intervals[key] = (float(r.ratio_lo), float(r.ratio_hi))
         run.reliable[key] = bool(r.reliable)
-    if box.kappa:  # kappa (form B, n_p = 1, not baseline-divided) beside the table
+    if box.kappa:  # kappa (form B, n_p = 1; raw and baseline-divided) beside the table
         kap = pd.read_csv(table_file.with_name(table_file.name.replace("_corrections", "_kappa")))
-        kap = kap[(kap.form == "B") & (kap.n_p == 1) & ~kap.baseline_divided]
-        for r in kap[kap.method.isin(METHODS)].itertuples():
-            run.values[f"kappa {r.method}"] = float(r.kappa)
-            run.intervals[f"kappa {r.method}"] = (float(r.kappa_lo), float(r.kappa_hi))
-            run.reliable[f"kappa {r.method}"] = True
+        kap = kap[(kap.form == "B") & (kap.n_p == 1) & kap.method.isin(METHODS)]
+        for r in kap.itertuples():
+            key = f"kappa {r.method}" + (" divided" if r.baseline_divided else "")
+            if key in run.values:
+                raise SystemExit(f"{table_file}: more than one kappa row for {key}")
+            run.values[key] = float(r.kappa)
+            run.intervals[key] = (float(r.kappa_lo), float(r.kappa_hi))
+            run.reliable[key] = True
     missing = [q for q in quantities(box) if q not in run.values]
     if missing:
         raise SystemExit(f"{table_file}: no row for {', '.join(missing)}")

@@ -460,7 +460,7 @@ def _realization(
     for r in rows:
         r["reliable"] = reliable
     pd.DataFrame(rows).to_csv(figures / f"{scene}_corrections.csv", index=False)
-    if kappa is not None:  # kappa of both methods, +- 0.1; other forms and divided rows: 0
+    if kappa is not None:  # kappa of both methods, +- 0.1 (divided: kappa + 1); form A: 0
         pd.DataFrame(
             [
                 dict(
@@ -468,7 +468,7 @@ def _realization(
                     form=f,
                     n_p=1,
                     baseline_divided=d,
-                    kappa=kappa if (f, d) == ("B", False) else 0.0,
+                    kappa=kappa + d if f == "B" else 0.0,
                     kappa_lo=kappa - 0.1,
                     kappa_hi=kappa + 0.1,
                 )
@@ -514,6 +514,7 @@ def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp
     assert "== seeds 2-5 (clusters-2l): 2 realization(s), seeds 2, 3" in out
     # (4 - 2.5) / (0.707 sqrt(3 / 2)) = 1.7 prediction sds
     assert "   kappa eulerian: 4.000 (+1.7)" in out
+    assert "   kappa lagrangian divided: 5.000 (+1.7)" in out
     line = next(x for x in out if x.startswith("   kappa eulerian: 2.000 [1.900, 2.100]; 3.000"))
     # sd 0.707 against a half-width of 0.1: 13.86; neither interval holds the other's value
     assert line.endswith(
