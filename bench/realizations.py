@@ -77,10 +77,10 @@ BOXES = (
         judge="clusters-dem",
     ),
     # clusters-2l's own run (2026-12-15) was made in one leg by the code of then; its seeds
-    # 2-5 restart every 200 steps from sorted parcels (the scene's settings since 2026-12-21):
+    # 2-6 restart every 200 steps from sorted parcels (the scene's settings since 2026-12-21):
     # it is set beside them, not among them
     Box(
-        {"seeds 2-5": "clusters-2l"},
+        {"seeds 2-6": "clusters-2l"},
         (9.0, 15.0, 21.0),
         kappa=True,
         controls=("clusters-2l",),
@@ -227,10 +227,12 @@ def describe_group(
         line = f"   {q}: " + "; ".join(per_run) + f" | mean {fmt(q, mean)}"
         if n > 1:
             line += f", sd between runs {sd:.3f}"
-        if q in runs[0].intervals and n > 1:
+        # runs whose interval is determined (too few independent snapshots leave none)
+        known = [r for r in runs if q in r.intervals and np.isfinite(r.intervals[q]).all()]
+        if known and n > 1:
             # the within-run sd each interval implies (half-width / 1.96), pooled as the
             # root mean square: the spread between runs an honest interval predicts
-            halves = np.array([(r.intervals[q][1] - r.intervals[q][0]) / 2 for r in runs])
+            halves = np.array([(r.intervals[q][1] - r.intervals[q][0]) / 2 for r in known])
             half = float(np.sqrt(np.mean(halves**2)))
             ratio = sd / (half / 1.96)
             # chi-square: (n - 1) sd^2 / sigma^2 ~ chi2(n - 1), so the ratio's 95 % range
@@ -241,12 +243,13 @@ def describe_group(
                 r.intervals[q][0]
                 <= np.mean([o.values[q] for o in runs if o is not r])
                 <= r.intervals[q][1]
-                for r in runs
+                for r in known
             )
             line += (
                 f", rms 95 % half-width {half:.3f}, sd / (half-width / 1.96) "
-                f"{ratio:.2f} (95 %: {lo_r:.2f}-{hi_r:.2f}); {held} of {n} intervals hold the "
-                "others' mean"
+                f"{ratio:.2f} (95 %: {lo_r:.2f}-{hi_r:.2f}); {held} of {len(known)} intervals "
+                "hold the others' mean"
+                + (f" ({n - len(known)} run(s) without one)" if len(known) < n else "")
             )
         print(line)
     walls = {

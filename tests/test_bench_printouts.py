@@ -4,6 +4,7 @@ checked on inputs with a known answer."""
 
 from __future__ import annotations
 
+import math
 import shutil
 import subprocess
 import sys
@@ -510,14 +511,23 @@ def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp
     _realization(tmp_path / "realizations", "clusters-2l-seed2", 0.5, kappa=2.0)
     _realization(tmp_path / "realizations", "clusters-2l-seed3", 0.5, kappa=3.0)
     _realization(tmp_path, "clusters-2l", 0.5, kappa=4.0)
+    # a run whose corrections have no interval (too few independent snapshots): NaN bounds
+    _realization(tmp_path / "realizations", "clusters-2l-seed4", 0.5, math.nan, kappa=2.5)
     out = _run("bench/realizations.py", "--figures", str(tmp_path)).splitlines()
-    assert "== seeds 2-5 (clusters-2l): 2 realization(s), seeds 2, 3" in out
-    # (4 - 2.5) / (0.707 sqrt(3 / 2)) = 1.7 prediction sds
-    assert "   kappa eulerian: 4.000 (+1.7)" in out
-    assert "   kappa lagrangian divided: 5.000 (+1.7)" in out
+    assert "== seeds 2-6 (clusters-2l): 3 realization(s), seeds 2, 3, 4" in out
+    # (4 - 2.5) / (0.5 sqrt(4 / 3)) = 2.6 prediction sds
+    assert "   kappa eulerian: 4.000 (+2.6)" in out
+    assert "   kappa lagrangian divided: 5.000 (+2.6)" in out
     line = next(x for x in out if x.startswith("   kappa eulerian: 2.000 [1.900, 2.100]; 3.000"))
-    # sd 0.707 against a half-width of 0.1: 13.86; neither interval holds the other's value
+    # sd 0.5 against a half-width of 0.1: 9.80; only the 2.5 run's interval holds the others'
     assert line.endswith(
-        "| mean 2.500, sd between runs 0.707, rms 95 % half-width 0.100, sd / (half-width / 1.96)"
-        " 13.86 (95 %: 6.18-442.25); 0 of 2 intervals hold the others' mean"
+        "| mean 2.500, sd between runs 0.500, rms 95 % half-width 0.100, sd / (half-width / 1.96)"
+        " 9.80 (95 %: 5.10-61.59); 1 of 3 intervals hold the others' mean"
+    )
+    # the run without an interval is left out of the half-widths and the count, and said so
+    line = next(x for x in out if x.startswith("   eulerian 9 d_p: 0.500 [0.450, 0.550]; 0.500"))
+    assert "[nan, nan]" in line
+    assert line.endswith(
+        "rms 95 % half-width 0.050, sd / (half-width / 1.96) 0.00 (95 %: 0.00-0.00); "
+        "2 of 2 intervals hold the others' mean (1 run(s) without one)"
     )
