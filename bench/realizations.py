@@ -71,16 +71,17 @@ BOXES = (
             "scene": "clusters-small",
             "limiter off": "clusters-small-nolimit",
             "pSolid 0.6 Pa": "clusters-small-psolid0p6",
+            "restarts": "clusters-small-restart",
         },
         (9.0, 15.0),
         controls=("clusters-small-psolid0p3", "clusters-small-psolid1"),
         judge="clusters-dem",
     ),
     # clusters-2l's own run (2026-12-15) was made in one leg by the code of then; its seeds
-    # 2-6 restart every 200 steps from sorted parcels (the scene's settings since 2026-12-21):
+    # 2-5 restart every 200 steps from sorted parcels (the scene's settings since 2026-12-21):
     # it is set beside them, not among them
     Box(
-        {"seeds 2-6": "clusters-2l"},
+        {"seeds 2-5": "clusters-2l"},
         (9.0, 15.0, 21.0),
         kappa=True,
         controls=("clusters-2l",),
@@ -185,7 +186,10 @@ def copy(results: Path, figures: Path) -> list[str]:
     out.mkdir(parents=True, exist_ok=True)
     copied = []
     for base in (b for box in BOXES for b in box.groups.values()):
-        for res in sorted(results.glob(f"{base}-seed*")):
+        runs = sorted(results.glob(f"{base}-seed*"))
+        if (results / base).is_dir() and not (figures / f"{base}_{CASE}.json").is_file():
+            runs.insert(0, results / base)  # a group's own seed-1 run, not a committed scene
+        for res in runs:
             check = res / "checks" / f"{CASE}.json"
             table = res / "analysis" / "corrections.csv"
             if seed_of(res.name, base) is None or not (check.is_file() and table.is_file()):
@@ -275,7 +279,7 @@ def plot(figures: Path, out: Path, box: Box = BOXES[0]) -> None:
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
-    colours = ("tab:blue", "tab:orange", "tab:green")
+    colours = ("tab:blue", "tab:orange", "tab:green", "tab:purple")
     for (name, base), colour in zip(box.groups.items(), colours, strict=True):
         for k, run in enumerate(group_runs(figures, base, box)):
             found = files(figures, run.scene)
