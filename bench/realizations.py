@@ -78,10 +78,10 @@ BOXES = (
         judge="clusters-dem",
     ),
     # clusters-2l's own run (2026-12-15) was made in one leg by the code of then; its seeds
-    # 2-5 restart every 200 steps from sorted parcels (the scene's settings since 2026-12-21):
+    # 2-6 restart every 200 steps from sorted parcels (the scene's settings since 2026-12-21):
     # it is set beside them, not among them
     Box(
-        {"seeds 2-5": "clusters-2l"},
+        {"seeds 2-6": "clusters-2l"},
         (9.0, 15.0, 21.0),
         kappa=True,
         controls=("clusters-2l",),

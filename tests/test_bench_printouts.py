@@ -514,7 +514,7 @@ def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp
     # a run whose corrections have no interval (too few independent snapshots): NaN bounds
     _realization(tmp_path / "realizations", "clusters-2l-seed4", 0.5, math.nan, kappa=2.5)
     out = _run("bench/realizations.py", "--figures", str(tmp_path)).splitlines()
-    assert "== seeds 2-5 (clusters-2l): 3 realization(s), seeds 2, 3, 4" in out
+    assert "== seeds 2-6 (clusters-2l): 3 realization(s), seeds 2, 3, 4" in out
     # (4 - 2.5) / (0.5 sqrt(4 / 3)) = 2.6 prediction sds
     assert "   kappa eulerian: 4.000 (+2.6)" in out
     assert "   kappa lagrangian divided: 5.000 (+2.6)" in out
