@@ -269,10 +269,26 @@ def describe_group(
     return stats
 
 
+def _curve(ax, table: Path, method: str, **style) -> None:
+    """One run's ``method`` correction over phi_f at 9 d_p (model B, n_p = 1, reliable bins)
+    with its 95 % intervals."""
+    corr = pd.read_csv(table)
+    sel = corr[
+        (corr.form == "B")
+        & (corr.n_p == 1)
+        & (corr.filter_dp == 9.0)
+        & (corr.method == method)
+        & corr.reliable
+    ].sort_values("phi_lo")
+    if not sel.empty:
+        ax.errorbar(0.5 * (sel.phi_lo + sel.phi_hi), sel.ratio,
+                    yerr=[sel.ratio - sel.ratio_lo, sel.ratio_hi - sel.ratio], capsize=2,
+                    **style)  # fmt: skip
+
+
 def plot(figures: Path, out: Path, box: Box = BOXES[0]) -> None:
-    """The Eulerian and Lagrangian corrections over phi_f at 9 d_p (model B, n_p = 1), one
-    line with its 95 % intervals per realization of ``box``, each group in its own colour,
-    and its judge's."""
+    """The Eulerian and Lagrangian corrections over phi_f at 9 d_p, one line per
+    realization of ``box``, each group in its own colour, and its judge's."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -284,37 +300,22 @@ def plot(figures: Path, out: Path, box: Box = BOXES[0]) -> None:
         for k, run in enumerate(group_runs(figures, base, box)):
             found = files(figures, run.scene)
             assert found is not None
-            corr = pd.read_csv(found[1])
             for ax, method in zip(axes, METHODS, strict=True):
-                sel = corr[
-                    (corr.form == "B")
-                    & (corr.n_p == 1)
-                    & (corr.filter_dp == 9.0)
-                    & (corr.method == method)
-                    & corr.reliable
-                ].sort_values("phi_lo")
-                if sel.empty:
-                    continue
-                x = 0.5 * (sel.phi_lo + sel.phi_hi)
-                ax.errorbar(x, sel.ratio, yerr=[sel.ratio - sel.ratio_lo, sel.ratio_hi - sel.ratio],
-                            color=colour, lw=0.8, capsize=2, alpha=0.8,
-                            label=f"{name}" if k == 0 else None)  # fmt: skip
+                _curve(ax, found[1], method, color=colour, lw=0.8, alpha=0.8,
+                       label=name if k == 0 else None)  # fmt: skip
     found = files(figures, box.judge) if box.judge else None
     if found is not None:
-        corr = pd.read_csv(found[1])
         for ax, method in zip(axes, METHODS, strict=True):
-            sel = corr[(corr.form == "B") & (corr.n_p == 1) & (corr.filter_dp == 9.0)
-                       & (corr.method == method) & corr.reliable].sort_values("phi_lo")  # fmt: skip
-            ax.errorbar(0.5 * (sel.phi_lo + sel.phi_hi), sel.ratio,
-                        yerr=[sel.ratio - sel.ratio_lo, sel.ratio_hi - sel.ratio], color="k",
-                        ls="--", lw=1.2, capsize=2, label=f"{box.judge} (DPMFoam)")  # fmt: skip
+            _curve(ax, found[1], method, color="k", ls="--", lw=1.2,
+                   label=f"{box.judge} (DPMFoam)")  # fmt: skip
     for ax, method in zip(axes, METHODS, strict=True):
         ax.set_title(f"{method.capitalize()}, 9 d_p (reliable bins, 95 % intervals)")
         ax.set_xlabel("filtered solid fraction")
         ax.axvline(0.1, color="0.7", lw=0.5)
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("filtered drag correction (Wen & Yu B)")
-    axes[0].legend(title="clusters-small, one line per packing seed")
+    base = next(iter(box.groups.values()))
+    axes[0].legend(title=f"{base}, one line per packing seed")
     fig.tight_layout()
     fig.savefig(out, dpi=120)
     plt.close(fig)

@@ -88,3 +88,12 @@ def test_the_cli_prints_the_table_and_one_measured_line_per_case():
     ).stdout.splitlines()  # fmt: skip
     measured = [x for x in out if x.startswith("d75_phi0.100: 2 steps of dpmfoam on ")]
     assert len(measured) == 1 and "x; measured in" in measured[0]
+
+
+def test_default_steps_aim_at_the_seconds_asked_for_within_10_to_400():
+    cfg = _smoke()
+    case = config.cases(cfg)[0]
+    per = calibration.model_per_step(case, cfg, plan.plan_case(case, cfg).foam_subcycles)
+    assert calibration.default_steps(case, cfg, seconds=20 * per) == 20
+    assert calibration.default_steps(case, cfg, seconds=1e-9) == 10
+    assert calibration.default_steps(case, cfg, seconds=1e9) == 400
