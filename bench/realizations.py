@@ -3,15 +3,19 @@ same scene from other LIGGGHTS packings (bench/realizations/seed*.yaml), each th
 workflow; likewise the limiter control (bench/mppic-nolimit.yaml) and the pSolid 0.6 Pa control
 (bench/mppic-psolid0p6.yaml, the stress that meets DEM's 9 d_p correction in this box), each
 with realizations of its own (bench/realizations/nolimit-seed*.yaml, psolid0p6-seed*.yaml).
-Two questions: does one run's 95 % interval hold the spread between runs, and are the
-controls' shifts (the limiter, pSolid, DEM in the same box) larger than that spread?
+Beside them `clusters-2l`'s seeds (bench/realizations/2l-seed*.yaml) and `clusters` (3 L
+across) with a rerun of its committed run: the scene as it stands, run again from the same
+packing (results/clusters, copied as `clusters-rerun`). Two questions: does one run's 95 %
+interval hold the spread between runs, and are the controls' shifts (the limiter, pSolid, DEM
+in the same box) larger than that spread?
 
     .venv/bin/python bench/realizations.py [--figures bench/figures]
     .venv/bin/python bench/realizations.py --copy results   # first copy the runs' files
     .venv/bin/python bench/realizations.py --plot bench/figures/realizations.png
 
 ``--copy RESULTS`` copies each realization's case check, correction table and solver
-benchmark from ``RESULTS/<scene>/`` to ``<figures>/realizations/<scene>_*``; the printout
+benchmarks (every chunk's, one row each) from ``RESULTS/<scene>/`` to
+``<figures>/realizations/<scene>_*``; the printout
 always reads the committed copies (the seed-1 runs and the controls from ``<figures>``
 itself), so it is reproducible from the repository alone. No solver runs.
 
@@ -63,6 +67,9 @@ class Box:
     controls: tuple[str, ...] = ()
     judge: str | None = None
     base_run: bool = True  # the scene's own committed run (seed 1) is one of its group
+    # results/<scene> of a scene whose run is committed is a rerun of it (seed 1 again),
+    # copied as <scene>-rerun and counted in the group
+    rerun: bool = False
 
 
 BOXES = (
@@ -87,6 +94,11 @@ BOXES = (
         controls=("clusters-2l",),
         base_run=False,
     ),
+    # clusters (3 L across): its committed run (2026-12-19/22) went to 38 tau_p unsorted, then
+    # was extended to 52 with sorted restarts over several sessions; its rerun (2026-12-24) is
+    # the scene as it stands in one invocation, from the same packing: the same seed, but the
+    # parcels' order differs from the first restart on, and round-off grows in a chaotic flow
+    Box({"scene": "clusters"}, (9.0, 15.0, 21.0), kappa=True, rerun=True),
 )
 
 
@@ -94,6 +106,7 @@ BOXES = (
 class Run:
     scene: str
     seed: int
+    label: str = ""  # how the printout names it: the seed, or "1 (rerun)"
     values: dict[str, float] = field(default_factory=dict)
     intervals: dict[str, tuple[float, float]] = field(default_factory=dict)
     reliable: dict[str, bool] = field(default_factory=dict)
@@ -118,6 +131,7 @@ def read_run(check_file: Path, table_file: Path, scene: str, seed: int, box: Box
     run.values["slip / Wen & Yu"] = float(np.mean([h["slip_over_wen_yu"] for h in het]))
     run.values["drag / weight"] = float(np.mean(check["drag_over_weight"]))
     corr = pd.read_csv(table_file)
+    corr["filter_dp"] = corr.filter_dp.round(6)  # 3 x 3.0000000000000004 d_p is 9 d_p
     sel = corr[
         (corr.form == "B")
         & (corr.n_p == 1)
@@ -160,7 +174,7 @@ def files(figures: Path, scene: str) -> tuple[Path, Path] | None:
 
 
 def seed_of(scene: str, base: str) -> int | None:
-    if scene == base:
+    if scene in (base, f"{base}-rerun"):
         return 1
     m = re.fullmatch(re.escape(base) + r"-seed(\d+)", scene)
     return int(m.group(1)) if m else None
@@ -170,38 +184,57 @@ def group_runs(figures: Path, base: str, box: Box) -> list[Run]:
     scenes = {base} if box.base_run else set()
     for d in (figures / "realizations", figures):
         scenes |= {
-            p.name.removesuffix(f"_{CASE}.json") for p in d.glob(f"{base}-seed*_{CASE}.json")
+            p.name.removesuffix(f"_{CASE}.json")
+            for pattern in (f"{base}-seed*_{CASE}.json", f"{base}-rerun_{CASE}.json")
+            for p in d.glob(pattern)
         }
     runs = []
     for scene in scenes:
         seed = seed_of(scene, base)
         found = files(figures, scene)
         if seed is not None and found:
-            runs.append(read_run(*found, scene, seed, box))
-    return sorted(runs, key=lambda r: r.seed)
+            run = read_run(*found, scene, seed, box)
+            run.label = f"{seed} (rerun)" if scene.endswith("-rerun") else str(seed)
+            runs.append(run)
+    return sorted(runs, key=lambda r: (r.seed, r.label))
 
 
 def copy(results: Path, figures: Path) -> list[str]:
     out = figures / "realizations"
     out.mkdir(parents=True, exist_ok=True)
     copied = []
-    for base in (b for box in BOXES for b in box.groups.values()):
-        runs = sorted(results.glob(f"{base}-seed*"))
-        if (results / base).is_dir() and not (figures / f"{base}_{CASE}.json").is_file():
-            runs.insert(0, results / base)  # a group's own seed-1 run, not a committed scene
-        for res in runs:
-            check = res / "checks" / f"{CASE}.json"
-            table = res / "analysis" / "corrections.csv"
-            if seed_of(res.name, base) is None or not (check.is_file() and table.is_file()):
-                continue
-            shutil.copy(check, out / f"{res.name}_{CASE}.json")
-            shutil.copy(table, out / f"{res.name}_corrections.csv")
-            if (kappa := res / "analysis" / "kappa.csv").is_file():
-                shutil.copy(kappa, out / f"{res.name}_kappa.csv")
-            bench = res / "benchmarks" / "simulate" / f"{CASE}.chunk1.tsv"
-            if bench.is_file():  # the solver job's wall time (Snakemake's benchmark)
-                shutil.copy(bench, out / f"{res.name}_benchmark.tsv")
-            copied.append(res.name)
+    for box in BOXES:
+        for base in box.groups.values():
+            copied += _copy_group(results, figures, base, box.rerun)
+    return copied
+
+
+def _copy_group(results: Path, figures: Path, base: str, rerun: bool) -> list[str]:
+    out = figures / "realizations"
+    copied = []
+    runs = [(r, r.name) for r in sorted(results.glob(f"{base}-seed*"))]
+    if (results / base).is_dir():
+        if not (figures / f"{base}_{CASE}.json").is_file():
+            runs.insert(0, (results / base, base))  # a group's own seed-1 run, not committed
+        elif rerun:
+            runs.insert(0, (results / base, f"{base}-rerun"))  # the committed scene, rerun
+    for res, name in runs:
+        check = res / "checks" / f"{CASE}.json"
+        table = res / "analysis" / "corrections.csv"
+        if seed_of(name, base) is None or not (check.is_file() and table.is_file()):
+            continue
+        shutil.copy(check, out / f"{name}_{CASE}.json")
+        shutil.copy(table, out / f"{name}_corrections.csv")
+        if (kappa := res / "analysis" / "kappa.csv").is_file():
+            shutil.copy(kappa, out / f"{name}_kappa.csv")
+        # the solver jobs' wall times (Snakemake's benchmarks), every chunk one row
+        benches = sorted((res / "benchmarks" / "simulate").glob(f"{CASE}.chunk*.tsv"))
+        if len(benches) == 1:
+            shutil.copy(benches[0], out / f"{name}_benchmark.tsv")
+        elif benches:
+            rows = pd.concat([pd.read_csv(b, sep="\t") for b in benches], ignore_index=True)
+            rows.to_csv(out / f"{name}_benchmark.tsv", sep="\t", index=False)
+        copied.append(name)
     return copied
 
 
@@ -213,7 +246,7 @@ def describe_group(
     name: str, runs: list[Run], figures: Path, box: Box
 ) -> dict[str, tuple[float, float, int]]:
     """Print the group's runs and its statistics; return quantity -> (mean, sd, n)."""
-    print(f"== {name}: {len(runs)} realization(s), seeds {', '.join(str(r.seed) for r in runs)}")
+    print(f"== {name}: {len(runs)} realization(s), seeds {', '.join(r.label for r in runs)}")
     stats = {}
     for q in quantities(box):
         vals = np.array([r.values[q] for r in runs])
@@ -256,8 +289,8 @@ def describe_group(
                 + (f" ({n - len(known)} run(s) without one)" if len(known) < n else "")
             )
         print(line)
-    walls = {
-        r.seed: float(pd.read_csv(f, sep="\t")["s"].iloc[0])
+    walls = {  # every chunk's solver job, summed
+        r.label: float(pd.read_csv(f, sep="\t")["s"].sum())
         for r in runs
         if (f := figures / "realizations" / f"{r.scene}_benchmark.tsv").is_file()
     }
@@ -273,6 +306,7 @@ def _curve(ax, table: Path, method: str, **style) -> None:
     """One run's ``method`` correction over phi_f at 9 d_p (model B, n_p = 1, reliable bins)
     with its 95 % intervals."""
     corr = pd.read_csv(table)
+    corr["filter_dp"] = corr.filter_dp.round(6)
     sel = corr[
         (corr.form == "B")
         & (corr.n_p == 1)

@@ -531,3 +531,36 @@ def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp
         "rms 95 % half-width 0.050, sd / (half-width / 1.96) 0.00 (95 %: 0.00-0.00); "
         "2 of 2 intervals hold the others' mean (1 run(s) without one)"
     )
+
+
+def test_realizations_copies_a_rerun_of_a_committed_scene_beside_it(tmp_path):
+    figures, results = tmp_path / "figures", tmp_path / "results"
+    figures.mkdir()
+    _realization(figures, "clusters", 0.40, kappa=3.0)
+    # the rerun, as the workflow leaves it: its widths 3 x 3.0000000000000004 d_p, two chunks
+    res = results / "clusters"
+    for d in ("checks", "analysis", "benchmarks/simulate"):
+        (res / d).mkdir(parents=True)
+    _realization(tmp_path, "rerun", 0.48, kappa=3.4)
+    (tmp_path / "rerun_d50_phi0.100.json").rename(res / "checks" / "d50_phi0.100.json")
+    table = pd.read_csv(tmp_path / "rerun_corrections.csv")
+    table["filter_dp"] *= 1.0000000000000004
+    table.to_csv(res / "analysis" / "corrections.csv", index=False)
+    (tmp_path / "rerun_kappa.csv").rename(res / "analysis" / "kappa.csv")
+    for k, s in ((1, 100.0), (2, 250.0)):
+        (res / "benchmarks" / "simulate" / f"d50_phi0.100.chunk{k}.tsv").write_text(
+            f"s\th:m:s\n{s}\t0:01:40\n"
+        )
+    out = _run(
+        "bench/realizations.py", "--figures", str(figures), "--copy", str(results)
+    ).splitlines()
+    assert (figures / "realizations" / "clusters-rerun_kappa.csv").is_file()
+    assert "== scene (clusters): 2 realization(s), seeds 1, 1 (rerun)" in out
+    line = next(x for x in out if x.startswith("   eulerian 9 d_p: 0.400 [0.350, 0.450]; 0.480"))
+    # sd 0.0566 against a half-width of 0.05: 2.22; neither interval holds the other's value
+    assert "sd / (half-width / 1.96) 2.22" in line
+    assert line.endswith("0 of 2 intervals hold the others' mean")
+    assert (
+        "   solver job's wall time (these copies; Snakemake's benchmark): seed 1 (rerun) 350 s"
+        in out
+    )
