@@ -170,7 +170,7 @@ def main(argv: list[str] | None = None) -> int:
         "scene\tcase\tbackend\tchunks\twall_s\tcpu_s\tmodel_s\tmodel_safety_s\t"
         "measured/model\tfigure_model\tfigure_measured\tcpu_s_per_fluid_step_per_rank"
     )
-    worst = 0.0
+    worst, fixed = 0.0, 0
     rows = compare(args.figures, args.scenes)
     for r in rows:
         legs = f"{r['chunks']} legs (step record)" if r.get("steps") else r["chunks"]
@@ -181,6 +181,7 @@ def main(argv: list[str] | None = None) -> int:
             continue
         if not r["steps"]:
             worst = max(worst, abs(r["ratio"] - 1.0))
+            fixed += 1
         print(
             f"{head}\t{r['model_s']:.0f}\t{r['model_safety_s']:.0f}\t{r['ratio']:.2f}\t"
             f"{r['figure_model']:.2e}\t{r['figure_measured']:.2e}\t{r['cpu_per_step_rank']:.3g}"
@@ -193,10 +194,13 @@ def main(argv: list[str] | None = None) -> int:
                 f"({r['steps'] / r['model_steps']:.2f}x); its wall time is "
                 f"{r['ratio']:.2f}x the model's"
             )
-    print(
-        "largest |measured/model - 1| over the fixed-step runs (model without its safety "
-        f"factor): {worst:.0%}"
-    )
+    if fixed:
+        print(
+            "largest |measured/model - 1| over the fixed-step runs (model without its safety "
+            f"factor): {worst:.0%}"
+        )
+    else:
+        print("no fixed-step run to compare")
     for backend, figs in sorted(suggested(rows).items()):
         print(
             f"{backend}: the geometric mean of the measured figures is {figs[0]:.2e} over "

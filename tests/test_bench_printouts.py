@@ -104,6 +104,22 @@ def _run(*args: str) -> str:
         # the grid controls' files sit beside these scripts' inputs: neither takes them up
         ("psolid_controls.py", [], "psolid_controls.txt"),
         ("realizations.py", [], "realizations.txt"),
+        # the clusters rerun of 2026-12-24: its summary, its cost against the model, the machine
+        (
+            "clusters_summary.py",
+            ["clusters", "--from-copies", "bench/figures/clusters_run2"],
+            "clusters_run2/clusters_summary.txt",
+        ),
+        (
+            "cost_calibration.py",
+            ["--figures", "bench/figures/clusters_run2", "clusters"],
+            "clusters_run2/cost_calibration.txt",
+        ),
+        (
+            "machine_monitor.py",
+            ["summary", "bench/figures/machine_monitor_clusters_run2.tsv"],
+            "machine_monitor_clusters_run2.txt",
+        ),
         (
             "tradeoff_kappa.py",
             ["--from-copies", "bench/figures/clusters_tradeoff"],
