@@ -283,7 +283,8 @@ def describe_group(
                 for r in known
             )
             line += (
-                f", rms 95 % half-width {half:.3f}, sd / (half-width / 1.96) "
+                f", rms 95 % half-width {half:.3f} (runs' {halves.min():.3f}-{halves.max():.3f})"
+                ", sd / (half-width / 1.96) "
                 f"{ratio:.2f} (95 %: {lo_r:.2f}-{hi_r:.2f}); {held} of {len(known)} intervals "
                 "hold the others' mean"
                 + (f" ({n - len(known)} run(s) without one)" if len(known) < n else "")

@@ -513,7 +513,7 @@ def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp
     # range over 2 degrees of freedom 2.16-26.07; no run's interval holds the mean of the
     # other two (the 0.44 run's would hold the mean of all three, 0.48)
     assert line.endswith(
-        "| mean 0.480, sd between runs 0.106, rms 95 % half-width 0.050, "
+        "| mean 0.480, sd between runs 0.106, rms 95 % half-width 0.050 (runs' 0.050-0.050), "
         "sd / (half-width / 1.96) 4.15 (95 %: 2.16-26.07); 0 of 3 intervals hold the others' mean"
     )
     # Welch: 0.65 - 0.48 over sqrt(0.0112 / 3 + 0.005 / 2) = 0.0790
@@ -537,14 +537,16 @@ def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp
     line = next(x for x in out if x.startswith("   kappa eulerian: 2.000 [1.900, 2.100]; 3.000"))
     # sd 0.5 against a half-width of 0.1: 9.80; only the 2.5 run's interval holds the others'
     assert line.endswith(
-        "| mean 2.500, sd between runs 0.500, rms 95 % half-width 0.100, sd / (half-width / 1.96)"
+        "| mean 2.500, sd between runs 0.500, rms 95 % half-width 0.100 (runs' 0.100-0.100), "
+        "sd / (half-width / 1.96)"
         " 9.80 (95 %: 5.10-61.59); 1 of 3 intervals hold the others' mean"
     )
     # the run without an interval is left out of the half-widths and the count, and said so
     line = next(x for x in out if x.startswith("   eulerian 9 d_p: 0.500 [0.450, 0.550]; 0.500"))
     assert "[nan, nan]" in line
     assert line.endswith(
-        "rms 95 % half-width 0.050, sd / (half-width / 1.96) 0.00 (95 %: 0.00-0.00); "
+        "rms 95 % half-width 0.050 (runs' 0.050-0.050), sd / (half-width / 1.96) 0.00 "
+        "(95 %: 0.00-0.00); "
         "2 of 2 intervals hold the others' mean (1 run(s) without one)"
     )
 
@@ -557,7 +559,7 @@ def test_realizations_copies_a_rerun_of_a_committed_scene_beside_it(tmp_path):
     res = results / "clusters"
     for d in ("checks", "analysis", "benchmarks/simulate"):
         (res / d).mkdir(parents=True)
-    _realization(tmp_path, "rerun", 0.48, kappa=3.4)
+    _realization(tmp_path, "rerun", 0.48, half=0.02, kappa=3.4)
     (tmp_path / "rerun_d50_phi0.100.json").rename(res / "checks" / "d50_phi0.100.json")
     table = pd.read_csv(tmp_path / "rerun_corrections.csv")
     table["filter_dp"] *= 1.0000000000000004
@@ -573,8 +575,9 @@ def test_realizations_copies_a_rerun_of_a_committed_scene_beside_it(tmp_path):
     assert (figures / "realizations" / "clusters-rerun_kappa.csv").is_file()
     assert "== scene (clusters): 2 realization(s), seeds 1, 1 (rerun)" in out
     line = next(x for x in out if x.startswith("   eulerian 9 d_p: 0.400 [0.350, 0.450]; 0.480"))
-    # sd 0.0566 against a half-width of 0.05: 2.22; neither interval holds the other's value
-    assert "sd / (half-width / 1.96) 2.22" in line
+    # sd 0.0566 against half-widths of 0.05 and 0.02 (rms 0.0381): 2.91; neither interval
+    # holds the other's value
+    assert "rms 95 % half-width 0.038 (runs' 0.020-0.050), sd / (half-width / 1.96) 2.91" in line
     assert line.endswith("0 of 2 intervals hold the others' mean")
     assert (
         "   solver job's wall time (these copies; Snakemake's benchmark): seed 1 (rerun) 350 s"

@@ -141,8 +141,9 @@ def _cost(args: argparse.Namespace) -> int:
 
         from . import calibration
 
-        print("# measured on this machine now (calibration.py: a homogeneous start; a")
-        print("# clustered state costs more per step):")
+        print("# measured on this machine now (calibration.py), from a homogeneous start; a")
+        print("# suspension that clusters costs more per step, which this leaves out (about")
+        print("# 1.2x in the clusters rerun of 2026-12-24, README):")
         for case in config.cases(cfg):
             steps = args.steps if args.steps is not None else calibration.default_steps(case, cfg)
             with tempfile.TemporaryDirectory(prefix=f"coarsedrag-measure-{case.name}-") as tmp:
