@@ -122,6 +122,11 @@ def _run(*args: str) -> str:
         ),
         (
             "tradeoff_kappa.py",
+            ["--from-copies", "bench/figures/clusters_run2/tradeoff"],
+            "clusters_run2/tradeoff.txt",
+        ),
+        (
+            "tradeoff_kappa.py",
             ["--from-copies", "bench/figures/clusters_tradeoff"],
             "clusters_tradeoff.txt",
         ),
