@@ -94,8 +94,8 @@ BOXES = (
         controls=("clusters-2l",),
         base_run=False,
     ),
-    # clusters (3 L across): its committed run (2026-12-19/22) went to 38 tau_p unsorted, then
-    # was extended to 52 with sorted restarts over several sessions; its rerun (2026-12-24) is
+    # clusters (3 L across): its committed run went to 38 tau_p unsorted, then was extended
+    # from that write to 52 with sorted restarts (2026-12-21); its rerun (2026-12-24) is
     # the scene as it stands in one invocation, from the same packing: the same seed, but the
     # parcels' order differs from the first restart on, and round-off grows in a chaotic flow
     Box({"scene": "clusters"}, (9.0, 15.0, 21.0), kappa=True, rerun=True),
