@@ -3,6 +3,7 @@ committed under bench/figures/ (Snakemake's benchmark files of every chunk a sce
 copied there by ``bench/clusters_summary.py --copy``).
 
     .venv/bin/python bench/cost_calibration.py [--figures bench/figures] [SCENE ...]
+                                               [--measured bench/figures/cost_measure_*.txt]
 
 Per scene and case: the measured wall and CPU seconds of the solver (all chunks, the first
 run's kept copies ``<scene>_first-run_benchmark_*`` included; where the run's per-step record
@@ -18,6 +19,9 @@ changed after its committed run is reported as such (its case check's last snaps
 ``<scene>_<case>.json``, against the plan's). Per backend it prints the geometric mean of the
 measured figures, the value the model's figure is set from (``cost.*_particle_step_s`` in
 config/schema.yaml).
+With ``--measured RECORD`` (a saved ``coarsedrag cost SCENE --measure`` output) it also sets
+each run beside the model scaled by every reading there of its case (matched by the model's
+CPU per step, so another scene's reading of a case of the same name is not taken).
 No solver runs.
 """
 
@@ -26,12 +30,13 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import sys
 from pathlib import Path
 
 import pandas as pd
 
-from coarsedrag import config, cost
+from coarsedrag import calibration, config, cost
 from coarsedrag.cases.plan import plan_case
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -147,6 +152,29 @@ def compare(figures: Path, scenes: list[str] | None = None) -> list[dict]:
     return rows
 
 
+# one reading in a record of `coarsedrag cost SCENE --measure`'s output (calibration.describe)
+MEASURE = re.compile(
+    r"^(?P<case>\S+): \d+ steps of \S+ on \d+ rank\(s\) from rest took (?P<cpu>\S+) CPU-s "
+    r"per step and rank against the model's (?P<model>\S+) "
+)
+STAMP = re.compile(r"^\d{4}-\d\d-\d\dT\S+$")
+
+
+def measure_readings(record: Path, case: str, model_per_step: float) -> list[tuple[str, float]]:
+    """The readings of ``case`` in a saved ``--measure`` output whose model figure per step is
+    ``model_per_step`` (to the 4 digits printed: the same scene's case), each as (the time
+    stamp before it, measured over model CPU per step)."""
+    out, stamp = [], "?"
+    for line in record.read_text().splitlines():
+        if STAMP.match(line):
+            stamp = line
+        elif (m := MEASURE.match(line)) and m["case"] == case:
+            model = float(m["model"])
+            if math.isclose(model, model_per_step, rel_tol=1e-3):
+                out.append((stamp, float(m["cpu"]) / model))
+    return out
+
+
 def suggested(rows: list[dict]) -> dict[str, tuple[float, int, float]]:
     """Per backend: the geometric mean of the compared fixed-step runs' measured figures
     (an adjustable-step run's per-step record is reported, not averaged in: its CPU per step
@@ -165,6 +193,12 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scenes", nargs="*")
     ap.add_argument("--figures", type=Path, default=ROOT / "bench" / "figures")
+    ap.add_argument(
+        "--measured",
+        type=Path,
+        help="a saved `coarsedrag cost SCENE --measure` output: set each run beside the model "
+        "scaled by every reading of its case there",
+    )
     args = ap.parse_args(argv)
     print(
         "scene\tcase\tbackend\tchunks\twall_s\tcpu_s\tmodel_s\tmodel_safety_s\t"
@@ -201,6 +235,24 @@ def main(argv: list[str] | None = None) -> int:
         )
     else:
         print("no fixed-step run to compare")
+    if args.measured is not None:
+        for r in rows:
+            if "ratio" not in r:
+                continue
+            cfg = config.validate(config.load(r["scene"]))
+            case = next(c for c in config.cases(cfg) if c.name == r["case"])
+            sub = plan_case(case, cfg).foam_subcycles if r["backend"] == "dpmfoam" else 1.0
+            readings = measure_readings(
+                args.measured, r["case"], calibration.model_per_step(case, cfg, sub)
+            )
+            for stamp, scale in readings:
+                print(
+                    f"{r['scene']} {r['case']}: --measure at {stamp} read {scale:.3f}x the "
+                    f"model's CPU per step; the model so scaled {r['model_s'] * scale:.0f} s, "
+                    f"measured/scaled {r['wall_s'] / (r['model_s'] * scale):.2f}"
+                )
+            if not readings:
+                print(f"{r['scene']} {r['case']}: no --measure reading in {args.measured.name}")
     for backend, figs in sorted(suggested(rows).items()):
         print(
             f"{backend}: the geometric mean of the measured figures is {figs[0]:.2e} over "

@@ -112,7 +112,13 @@ def _run(*args: str) -> str:
         ),
         (
             "cost_calibration.py",
-            ["--figures", "bench/figures/clusters_run2", "clusters"],
+            [
+                "--figures",
+                "bench/figures/clusters_run2",
+                "clusters",
+                "--measured",
+                "bench/figures/cost_measure_2026-12-24.txt",
+            ],
             "clusters_run2/cost_calibration.txt",
         ),
         (

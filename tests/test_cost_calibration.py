@@ -116,3 +116,27 @@ def test_a_run_without_its_case_check_is_not_compared(tmp_path):
     shutil.copy(src, tmp_path)
     row = mod.compare(tmp_path, ["clusters-2l"])[0]
     assert "ratio" not in row and "no committed case check" in row["stale"]
+
+
+def test_a_measure_record_is_read_for_its_own_scenes_case_only(tmp_path):
+    mod = bench_script("cost_calibration")
+    line = (
+        "d50_phi0.100: {n} steps of mppic on 2 rank(s) from rest took {cpu} CPU-s per step and "
+        "rank against the model's {model} ({r}x; measured in 20 s): the model's ..."
+    )
+    record = tmp_path / "measure.txt"
+    record.write_text(
+        "\n".join(
+            [
+                "2026-01-01T00:00:00Z",
+                line.format(n=400, cpu=0.0262, model=0.05618, r=0.47),  # another scene's
+                "2026-01-01T01:00:00Z",
+                line.format(n=26, cpu=0.5, model=1.168, r=0.43),
+                "d51_phi0.100: 26 steps of mppic on 2 rank(s) from rest took 0.1 CPU-s per step "
+                "and rank against the model's 1.168 (0.09x)",  # another case
+            ]
+        )
+    )
+    got = mod.measure_readings(record, "d50_phi0.100", 1.1684)
+    assert got == [("2026-01-01T01:00:00Z", pytest.approx(0.5 / 1.168))]
+    assert mod.measure_readings(record, "d50_phi0.100", 2.0) == []
