@@ -199,3 +199,35 @@ def test_a_bin_whose_model_force_sums_to_about_zero_is_not_reliable():
     ext = fitting.extrapolate(corr, reps)
     lowest = ext["phi_lo"] == ext["phi_lo"].min()
     assert not ext.loc[lowest, "reliable"].any() and ext.loc[~lowest, "reliable"].all()
+
+
+def _exact_tables(widths_dp, cells, monkeypatch):
+    from coarsedrag import synthetic
+
+    monkeypatch.setattr(synthetic, "WIDTHS_DP", widths_dp)
+    tables = synthetic_tables(0, sigma=0.0)
+    for t in tables["case"]:
+        t["filter_cells"] = t["filter_dp"].map(dict(zip(widths_dp, cells, strict=True)))
+        centres = 0.5 * (t["phi_lo"] + t["phi_hi"])
+        exact = true_ratio(t["filter_dp"].to_numpy(), centres.to_numpy())
+        exact = np.where(t["filter_cells"] == 1, 1.0, exact)  # the grid itself: 1 by identity
+        for num, den in (("sum_num", "sum_den"), ("sum_force", "sum_model_force")):
+            t[num] = t[den] * exact
+        t["sum_ratio"] = t["n_used"] * exact
+    return fitting.correction_table(fitting.stack(tables), n_boot=20)
+
+
+def test_the_one_cell_filter_of_a_grid_coarser_than_3_dp_is_not_extrapolated(monkeypatch):
+    """On a 4 d_p grid the one-cell filter (1 by identity) is wider than 3 d_p, but it is no
+    coarsening: with filters of 1, 3, 5 cells there are two coarsening widths, no line; with
+    a fourth the line is through 3, 5, 7 cells and meets the prescribed limit."""
+    corr, reps = _exact_tables([4.0, 12.0, 20.0], [1, 3, 5], monkeypatch)
+    assert (corr["filter_cells"] == 1).any()
+    assert fitting.extrapolate(corr, reps).empty
+    corr, reps = _exact_tables([4.0, 12.0, 20.0, 28.0], [1, 3, 5, 7], monkeypatch)
+    ext = fitting.extrapolate(corr, reps)
+    assert len(ext) and ext["widths_dp"].eq("12,20,28").all()
+    phi = ext["phi_mean"].to_numpy()
+    np.testing.assert_allclose(
+        ext["intercept"], 1 - KAPPA * correlations.parmentier_h(phi), atol=1e-12
+    )

@@ -343,6 +343,17 @@ def inverse_width(filter_dp: np.ndarray) -> np.ndarray:
     return 1.0 / (np.asarray(filter_dp, dtype=float) - 3.0)
 
 
+def coarsening(g: pd.DataFrame) -> pd.DataFrame:
+    """The rows of a correction table that coarsen: wider than 3 d_p (the abscissa
+    1/(Delta_f/d_p - 3) is infinite at 3 d_p) and wider than one cell (a one-cell filter is the
+    grid itself, its correction 1 by construction: on a grid coarser than 3 d_p it is wider
+    than 3 d_p, but it is no coarsening and must not enter the Delta_f -> infinity line)."""
+    keep = g["filter_dp"] > 3.0 + 1e-9
+    if "filter_cells" in g:
+        keep &= g["filter_cells"] > 1
+    return g[keep]
+
+
 def interval_of(corr: pd.DataFrame, level: float, rows=None) -> Interval:
     """The interval rule of ``rows`` of ``corr`` (all rows: the largest correlation time)."""
     tau = corr["tau_int"] if rows is None else corr.loc[list(rows), "tau_int"]
@@ -359,9 +370,7 @@ def extrapolate(corr: pd.DataFrame, reps: np.ndarray, level: float = 0.95) -> pd
     if "form" not in corr:
         corr = corr.assign(form="A")
     for key, g in corr.groupby(group_keys, sort=True):
-        # the abscissa 1/(Delta_f/d_p - 3) needs filters wider than 3 d_p (one 3 d_p cell
-        # is no coarsening at all: its correction is 1 by construction)
-        g = g[g["filter_dp"] > 3.0 + 1e-9].sort_values("filter_dp")
+        g = coarsening(g).sort_values("filter_dp")
         if len(g) < 3:
             continue
         g = g.iloc[-3:]

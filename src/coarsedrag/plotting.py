@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from . import correlations  # noqa: E402
+from . import correlations, fitting  # noqa: E402
 
 STYLE = {
     "figure.figsize": (5.0, 3.8),
@@ -327,8 +327,7 @@ def correction_vs_width(
         colors = plt.cm.cividis(np.linspace(0.0, 0.8, len(phis)))
         for color, phi in zip(colors, phis, strict=False):
             g = sel[(sel["phi_lo"] <= phi) & (phi < sel["phi_hi"]) & (sel["n_used"] > 0)]
-            # one 3 d_p cell is no coarsening: its abscissa 1/(Delta_f/d_p - 3) is infinite
-            g = g[g["filter_dp"] > 3.0 + 1e-9]
+            g = fitting.coarsening(g)
             if g.empty:
                 continue
             g = g.sort_values("filter_dp").assign(inverse_width=lambda d: 1 / (d["filter_dp"] - 3))
