@@ -80,6 +80,15 @@ def test_the_cli_refuses_bad_steps_and_backends_before_printing_anything():
         assert r.returncode != 0 and message in r.stderr and r.stdout == ""
 
 
+def test_the_cli_refuses_to_measure_a_cfdem_scene_before_printing_anything(tmp_path):
+    scene = tmp_path / "smoke-cfdem.yaml"
+    scene.write_text("scene: smoke-cfdem\nbackend: cfdem\n")
+    r = subprocess.run([sys.executable, "-m", "coarsedrag.cli", "cost", str(scene), "--measure"],
+                       capture_output=True, text=True, cwd=ROOT)  # fmt: skip
+    assert r.returncode != 0 and r.stdout == ""
+    assert "--measure runs DPMFoam or MPPICFoam" in r.stderr and "'cfdem'" in r.stderr
+
+
 @needs_openfoam
 def test_the_cli_prints_the_table_and_one_measured_line_per_case():
     out = subprocess.run(
@@ -97,3 +106,17 @@ def test_default_steps_aim_at_the_seconds_asked_for_within_10_to_400():
     assert calibration.default_steps(case, cfg, seconds=20 * per) == 20
     assert calibration.default_steps(case, cfg, seconds=1e-9) == 10
     assert calibration.default_steps(case, cfg, seconds=1e9) == 400
+
+
+@pytest.mark.parametrize("backend", ["dpmfoam", "mppic"])
+def test_the_model_per_step_is_the_cost_models_own_figure(backend):
+    """--measure's model figure per step and rank is what `coarsedrag cost` spends per fluid
+    step (its core-hours over its fluid steps and ranks, a fixed-step scene): DPMFoam at the
+    plan's collision sub-cycles, MPPICFoam at one particle step per fluid step."""
+    cfg = _smoke(backend)
+    case = config.cases(cfg)[0]
+    est = cost.estimate_case(case, cfg)
+    sub = plan.plan_case(case, cfg).foam_subcycles if backend == "dpmfoam" else 1.0
+    assert sub > 1 or backend == "mppic"
+    want = est.core_hours * 3600 / est.cfd_steps / int(cfg["solver"]["tasks"])
+    assert calibration.model_per_step(case, cfg, sub) == pytest.approx(want, rel=1e-9)

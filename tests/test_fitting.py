@@ -223,6 +223,8 @@ def test_the_one_cell_filter_of_a_grid_coarser_than_3_dp_is_not_extrapolated(mon
     a fourth the line is through 3, 5, 7 cells and meets the prescribed limit."""
     corr, reps = _exact_tables([4.0, 12.0, 20.0], [1, 3, 5], monkeypatch)
     assert (corr["filter_cells"] == 1).any()
+    widths = corr.groupby(["method", "form", "direction", "n_p", "phi_lo"])["filter_dp"]
+    assert widths.nunique().eq(3).all()  # three widths > 3 d_p in every group: only 2 coarsen
     assert fitting.extrapolate(corr, reps).empty
     corr, reps = _exact_tables([4.0, 12.0, 20.0, 28.0], [1, 3, 5, 7], monkeypatch)
     ext = fitting.extrapolate(corr, reps)
