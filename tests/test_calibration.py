@@ -4,6 +4,7 @@ beside the cost model's figure for the same steps."""
 from __future__ import annotations
 
 import io
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -95,8 +96,19 @@ def test_the_cli_prints_the_table_and_one_measured_line_per_case():
         [sys.executable, "-m", "coarsedrag.cli", "cost", "smoke", "--measure", "--steps", "2"],
         capture_output=True, text=True, cwd=ROOT, check=True,
     ).stdout.splitlines()  # fmt: skip
+    assert out[0].split("\t")[:3] == ["case", "backend", "tasks"]  # the table first
+    assert out[1].startswith("d75_phi0.100\tdpmfoam\t")
     measured = [x for x in out if x.startswith("d75_phi0.100: 2 steps of dpmfoam on ")]
-    assert len(measured) == 1 and "x; measured in" in measured[0]
+    assert len(measured) == 1
+    m = re.match(
+        r"d75_phi0\.100: 2 steps of dpmfoam on (\d+) rank\(s\) from rest took (\S+) CPU-s per step "
+        r"and rank against the model's (\S+) \((\S+)x; measured in \d+ s\)",
+        measured[0],
+    )
+    assert m, measured[0]
+    tasks, cpu, model, ratio = int(m[1]), float(m[2]), float(m[3]), float(m[4])
+    assert tasks == _smoke()["solver"]["tasks"] and cpu > 0 and model > 0
+    assert ratio == pytest.approx(cpu / model, rel=0.01)
 
 
 def test_default_steps_aim_at_the_seconds_asked_for_within_10_to_400():
