@@ -8,9 +8,11 @@ says which method it was and whether the variant fitted kappa to the same bins.
     .venv/bin/python bench/tradeoff_kappa.py --from-copies DIR
 
 ``--copy`` keeps ``tradeoff.csv|png`` and ``<setting>_kappa.csv`` (the reference's and each
-variant's ``analysis/kappa.csv``) in DIR and prints from them; ``--from-copies`` prints from
-such a copy (committed: ``bench/figures/clusters_tradeoff/``, printout
-``bench/figures/clusters_tradeoff.txt``). For each variant that ran the solver, ``--copy``
+variant's ``analysis/kappa.csv``) in DIR and prints from them (for a variant that ran the
+solver also the model-B corrections in the phi_f bin holding 0.1, its and the reference's,
+``<setting>_corrections.csv``, printed side by side per method and width);
+``--from-copies`` prints from such a copy (committed: ``bench/figures/clusters_tradeoff/``,
+printout ``bench/figures/clusters_tradeoff.txt``). For each variant that ran the solver, ``--copy``
 also keeps ``<setting>_solver.json``: the solver's wall and CPU seconds, fluid steps and
 solver starts from the run's per-step record and, with ``--config`` (the scene and overlay
 files the tradeoff ran with, merged in order as Snakemake does), the cost model's estimate for
@@ -28,6 +30,19 @@ import numpy as np
 import pandas as pd
 
 FORM = "B"
+# the phi_f bin whose corrections the printout sets side by side, per width (a run variant
+# changes the widths in d_p: a coarser grid, a smaller box), that of a closure scene's <phi>
+PHI = 0.1
+SLICE = ["method", "filter_cells", "filter_dp", "phi_lo", "phi_hi", "ratio", "ratio_lo",
+         "ratio_hi", "reliable"]  # fmt: skip
+
+
+def corrections_slice(path: Path) -> pd.DataFrame:
+    """Model-B, z, n_p = 1 corrections in the phi_f bin holding ``PHI``: the rows the printout
+    sets beside the reference's (a few hundred bytes instead of the whole table)."""
+    c = pd.read_csv(path)
+    c = c[(c["form"] == FORM) & (c["direction"] == "z") & (c["n_p"] == 1)]
+    return c[(c["phi_lo"] <= PHI) & (PHI < c["phi_hi"])][SLICE]
 
 
 def solver_record(variant: Path) -> dict | None:
@@ -76,6 +91,11 @@ def copy(results: Path, out: Path, configs: list[Path] | None = None) -> None:
             shutil.copy(src, out / f"{setting}_kappa.csv")
         record = solver_record(trade / setting)
         if record is not None:
+            corr = trade / setting / "analysis" / "corrections.csv"
+            if corr.exists() and corr.stat().st_size > 1:
+                corrections_slice(corr).to_csv(out / f"{setting}_corrections.csv", index=False)
+                ref = results / "analysis" / "corrections.csv"
+                corrections_slice(ref).to_csv(out / "reference_corrections.csv", index=False)
             if configs:
                 record["model"] = model_of(configs, setting)
             (out / f"{setting}_solver.json").write_text(json.dumps(record, indent=1) + "\n")
@@ -107,6 +127,7 @@ def show(copies: Path) -> str:
         solver = copies / f"{row.setting}_solver.json"
         if solver.exists():
             lines.append("  " + solver_line(json.loads(solver.read_text())))
+        lines += width_lines(copies, row.setting)
         k = kappa_rows(copies / f"{row.setting}_kappa.csv")
         if k.empty and row.setting != "reference":
             lines.append("  no kappa (fewer than the widths a Delta_f -> inf fit needs)")
@@ -124,6 +145,29 @@ def show(copies: Path) -> str:
                 )
             lines.append(text)
     return "\n".join(lines) + "\n"
+
+
+def width_lines(copies: Path, setting: str) -> list[str]:
+    """A run variant's corrections per method and width beside the reference's, in the bin
+    holding ``PHI`` (where ``--copy`` kept both slices)."""
+    mine, ref = copies / f"{setting}_corrections.csv", copies / "reference_corrections.csv"
+    if not (mine.exists() and ref.exists()):
+        return []
+    lines = []
+    for name, path in ((setting, mine), ("reference", ref)):
+        c = pd.read_csv(path)
+        c = c[c["filter_cells"] > 1]  # the one-cell filter is the identity check
+        if c.empty:
+            continue
+        lo, hi = float(c["phi_lo"].iloc[0]), float(c["phi_hi"].iloc[0])
+        for method, g in c.groupby("method", sort=True):
+            cells = ", ".join(
+                f"{r.filter_dp:.3g} d_p {r.ratio:.3f} [{r.ratio_lo:.3f}, {r.ratio_hi:.3f}]"
+                + ("" if r.reliable else " (not reliable)")
+                for r in g.sort_values("filter_dp").itertuples()
+            )
+            lines.append(f"  {name} {method} at phi_f {lo:g}-{hi:g}: {cells}")
+    return lines
 
 
 def solver_line(r: dict) -> str:

@@ -594,3 +594,32 @@ def test_realizations_copies_a_rerun_of_a_committed_scene_beside_it(tmp_path):
         "   solver job's wall time (these copies; Snakemake's benchmark): seed 1 (rerun) 350 s"
         in out
     )
+
+
+def test_tradeoff_kappa_sets_a_run_variants_corrections_beside_the_references(tmp_path):
+    """Per method and width (the one-cell identity left out) in the phi_f bin holding 0.1,
+    the variant's model-B corrections and then the reference's; only form B, z, n_p = 1 rows
+    are kept by the slice."""
+    mod = bench_script("tradeoff_kappa")
+    cols = "method,form,direction,n_p,filter_cells,filter_dp,phi_lo,phi_hi,ratio,ratio_lo,"
+    cols += "ratio_hi,reliable\n"
+    rows = [
+        "eulerian,B,z,1,1,4,0.1,0.12,1.0,1.0,1.0,True",
+        "eulerian,B,z,1,3,12,0.1,0.12,0.333,0.3,0.35,True",
+        "eulerian,A,z,1,3,12,0.1,0.12,0.9,0.8,1.0,True",  # model A: not kept
+        "eulerian,B,z,8,3,12,0.1,0.12,0.8,0.7,0.9,True",  # n_p = 8: not kept
+        "eulerian,B,z,1,3,12,0.12,0.14,0.7,0.6,0.8,True",  # another bin: not kept
+        "lagrangian,B,z,1,5,20,0.1,0.12,0.465,0.4,0.53,False",
+    ]
+    (tmp_path / "full.csv").write_text(cols + "\n".join(rows) + "\n")
+    mod.corrections_slice(tmp_path / "full.csv").to_csv(tmp_path / "cg_corrections.csv")
+    (tmp_path / "reference_corrections.csv").write_text(
+        ",".join(mod.SLICE) + "\neulerian,3,9,0.1,0.12,0.424,0.417,0.43,True\n"
+    )
+    lines = mod.width_lines(tmp_path, "cg")
+    assert lines == [
+        "  cg eulerian at phi_f 0.1-0.12: 12 d_p 0.333 [0.300, 0.350]",
+        "  cg lagrangian at phi_f 0.1-0.12: 20 d_p 0.465 [0.400, 0.530] (not reliable)",
+        "  reference eulerian at phi_f 0.1-0.12: 9 d_p 0.424 [0.417, 0.430]",
+    ]
+    assert mod.width_lines(tmp_path, "seeds") == []  # no slice kept: nothing printed
