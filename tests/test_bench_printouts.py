@@ -127,6 +127,11 @@ def _run(*args: str) -> str:
             "machine_monitor_clusters_run2.txt",
         ),
         (
+            "machine_monitor.py",
+            ["summary", "bench/figures/machine_monitor_clusters_coarse_grid.tsv"],
+            "machine_monitor_clusters_coarse_grid.txt",
+        ),
+        (
             "tradeoff_kappa.py",
             ["--from-copies", "bench/figures/clusters_run2/tradeoff"],
             "clusters_run2/tradeoff.txt",
