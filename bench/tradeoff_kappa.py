@@ -151,7 +151,7 @@ def width_lines(copies: Path, setting: str) -> list[str]:
     """A run variant's corrections per method and width beside the reference's, in the bin
     holding ``PHI`` (where ``--copy`` kept both slices)."""
     mine, ref = copies / f"{setting}_corrections.csv", copies / "reference_corrections.csv"
-    if not (mine.exists() and ref.exists()):
+    if setting == "reference" or not (mine.exists() and ref.exists()):
         return []
     lines = []
     for name, path in ((setting, mine), ("reference", ref)):

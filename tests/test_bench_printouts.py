@@ -141,6 +141,11 @@ def _run(*args: str) -> str:
             ["--from-copies", "bench/figures/clusters_tradeoff"],
             "clusters_tradeoff.txt",
         ),
+        (
+            "tradeoff_kappa.py",
+            ["--from-copies", "bench/figures/clusters-2l-seed6_tradeoff"],
+            "clusters-2l-seed6_tradeoff.txt",
+        ),
     ],
 )
 def test_the_committed_printout_is_what_the_script_prints(script, args, printout):
@@ -628,3 +633,4 @@ def test_tradeoff_kappa_sets_a_run_variants_corrections_beside_the_references(tm
         "  reference eulerian at phi_f 0.1-0.12: 9 d_p 0.424 [0.417, 0.430]",
     ]
     assert mod.width_lines(tmp_path, "seeds") == []  # no slice kept: nothing printed
+    assert mod.width_lines(tmp_path, "reference") == []  # printed beside each variant only
