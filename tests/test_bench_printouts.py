@@ -146,6 +146,11 @@ def _run(*args: str) -> str:
             ["--from-copies", "bench/figures/clusters-2l-seed6_tradeoff"],
             "clusters-2l-seed6_tradeoff.txt",
         ),
+        (
+            "tradeoff_kappa.py",
+            ["--from-copies", "bench/figures/clusters-2l-seed5_tradeoff"],
+            "clusters-2l-seed5_tradeoff.txt",
+        ),
     ],
 )
 def test_the_committed_printout_is_what_the_script_prints(script, args, printout):
