@@ -29,6 +29,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from coarsedrag import fitting
+
 FORM = "B"
 # the phi_f bin whose corrections the printout sets side by side, per width (a run variant
 # changes the widths in d_p: a coarser grid, a smaller box), that of a closure scene's <phi>
@@ -83,6 +85,7 @@ def copy(results: Path, out: Path, configs: list[Path] | None = None) -> None:
         shutil.copy(trade / name, out / name)
     shutil.copy(results / "analysis" / "kappa.csv", out / "reference_kappa.csv")
     table = pd.read_csv(trade / "tradeoff.csv")
+    sliced = False
     for setting in table["setting"]:
         if setting == "reference":
             continue
@@ -94,11 +97,13 @@ def copy(results: Path, out: Path, configs: list[Path] | None = None) -> None:
             corr = trade / setting / "analysis" / "corrections.csv"
             if corr.exists() and corr.stat().st_size > 1:
                 corrections_slice(corr).to_csv(out / f"{setting}_corrections.csv", index=False)
-                ref = results / "analysis" / "corrections.csv"
-                corrections_slice(ref).to_csv(out / "reference_corrections.csv", index=False)
+                sliced = True
             if configs:
                 record["model"] = model_of(configs, setting)
             (out / f"{setting}_solver.json").write_text(json.dumps(record, indent=1) + "\n")
+    if sliced:  # the reference's slice, once, beside the run variants' own
+        ref = results / "analysis" / "corrections.csv"
+        corrections_slice(ref).to_csv(out / "reference_corrections.csv", index=False)
 
 
 def kappa_rows(path: Path) -> pd.DataFrame:
@@ -155,8 +160,7 @@ def width_lines(copies: Path, setting: str) -> list[str]:
         return []
     lines = []
     for name, path in ((setting, mine), ("reference", ref)):
-        c = pd.read_csv(path)
-        c = c[c["filter_cells"] > 1]  # the one-cell filter is the identity check
+        c = fitting.coarsening(pd.read_csv(path))  # the one-cell identity check left out
         if c.empty:
             continue
         lo, hi = float(c["phi_lo"].iloc[0]), float(c["phi_hi"].iloc[0])
