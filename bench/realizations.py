@@ -3,7 +3,9 @@ same scene from other LIGGGHTS packings (bench/realizations/seed*.yaml), each th
 workflow; likewise the limiter control (bench/mppic-nolimit.yaml) and the pSolid 0.6 Pa control
 (bench/mppic-psolid0p6.yaml, the stress that meets DEM's 9 d_p correction in this box), each
 with realizations of its own (bench/realizations/nolimit-seed*.yaml, psolid0p6-seed*.yaml).
-Beside them `clusters-2l`'s seeds (bench/realizations/2l-seed*.yaml) and `clusters` (3 L
+Beside them `clusters-2l`'s seeds (bench/realizations/2l-seed*.yaml), with the MPPIC collision
+surrogates off on the same packings as a group of their own (the tradeoff's `no_surrogates`
+variant of each seed, bench/tradeoff-surrogates-knob.yaml), and `clusters` (3 L
 across) with a rerun of its committed run: the scene as it stands, run again from the same
 packing (results/clusters, copied as `clusters-rerun`). Two questions: does one run's 95 %
 interval hold the spread between runs, and are the controls' shifts (the limiter, pSolid, DEM
@@ -15,7 +17,8 @@ in the same box) larger than that spread?
 
 ``--copy RESULTS`` copies each realization's case check, correction table and solver
 benchmarks (every chunk's, one row each) from ``RESULTS/<scene>/`` to
-``<figures>/realizations/<scene>_*``; the printout
+``<figures>/realizations/<scene>_*`` (a tradeoff variant's from
+``RESULTS/<scene>-seed<N>/tradeoff/<variant>/``, its case check made there first); the printout
 always reads the committed copies (the seed-1 runs and the controls from ``<figures>``
 itself), so it is reproducible from the repository alone. No solver runs.
 
@@ -88,7 +91,7 @@ BOXES = (
     # 2-6 restart every 200 steps from sorted parcels (the scene's settings since 2026-12-21):
     # it is set beside them, not among them
     Box(
-        {"seeds 2-6": "clusters-2l"},
+        {"seeds 2-6": "clusters-2l", "surrogates off": "clusters-2l-nosurrogates"},
         (9.0, 15.0, 21.0),
         kappa=True,
         controls=("clusters-2l",),
@@ -100,6 +103,16 @@ BOXES = (
     # parcels' order differs from the first restart on, and round-off grows in a chaotic flow
     Box({"scene": "clusters"}, (9.0, 15.0, 21.0), kappa=True, rerun=True),
 )
+
+
+# Groups whose runs are another scene's tradeoff variant, one per realization of it: group
+# base -> (scene, variant, the realizations' overlay in bench/realizations/).
+# results/<scene>-seed<N>/tradeoff/<variant> is copied as <base>-seed<N>; the tradeoff makes
+# no case check for a variant, so --copy makes it there first (stages.check_case on the
+# variant's snapshots, as the scene's check_case rule would).
+VARIANT_GROUPS = {
+    "clusters-2l-nosurrogates": ("clusters-2l", "no_surrogates", "2l-seed{seed}.yaml"),
+}
 
 
 @dataclass
@@ -157,7 +170,8 @@ def read_run(check_file: Path, table_file: Path, scene: str, seed: int, box: Box
             run.values[key] = float(r.kappa)
             run.intervals[key] = (float(r.kappa_lo), float(r.kappa_hi))
             run.reliable[key] = True
-    missing = [q for q in quantities(box) if q not in run.values]
+    # a tradeoff variant's analysis has no baseline snapshots: no baseline-divided kappa
+    missing = [q for q in quantities(box) if q not in run.values and not q.endswith("divided")]
     if missing:
         raise SystemExit(f"{table_file}: no row for {', '.join(missing)}")
     return run
@@ -205,8 +219,55 @@ def copy(results: Path, figures: Path) -> list[str]:
     copied = []
     for box in BOXES:
         for base in box.groups.values():
-            copied += _copy_group(results, figures, base, box.rerun)
+            if base in VARIANT_GROUPS:
+                copied += _copy_variant_group(results, figures, base)
+            else:
+                copied += _copy_group(results, figures, base, box.rerun)
     return copied
+
+
+def _copy_variant_group(results: Path, figures: Path, base: str) -> list[str]:
+    scene, variant, _ = VARIANT_GROUPS[base]
+    out = figures / "realizations"
+    copied = []
+    for res in sorted(results.glob(f"{scene}-seed*/tradeoff/{variant}")):
+        seed = seed_of(res.parents[1].name, scene)
+        table = res / "analysis" / "corrections.csv"
+        listing = res / "snapshots.json"
+        if seed is None or not (table.is_file() and listing.is_file()):
+            continue
+        name = f"{base}-seed{seed}"
+        check = res / "checks" / f"{CASE}.json"
+        if not check.is_file():
+            variant_check(res, base, seed, check)
+        shutil.copy(check, out / f"{name}_{CASE}.json")
+        shutil.copy(table, out / f"{name}_corrections.csv")
+        if (kappa := res / "analysis" / "kappa.csv").is_file():
+            shutil.copy(kappa, out / f"{name}_kappa.csv")
+        if (bench := res / "benchmarks" / "run.tsv").is_file():  # the variant's solver job
+            shutil.copy(bench, out / f"{name}_benchmark.tsv")
+        copied.append(name)
+    return copied
+
+
+def variant_check(res: Path, base: str, seed: int, out: Path) -> None:
+    """The case check of the tradeoff variant's run ``res`` of realization ``seed`` of
+    group ``base`` (its configuration: the scene, the realization's overlay, the variant's
+    overrides), written to ``out`` with its figure beside the variant's other outputs."""
+    from coarsedrag import config, stages, tradeoff
+
+    scene, variant, overlay = VARIANT_GROUPS[base]
+    cfg = config.load(ROOT / "config" / "scenes" / f"{scene}.yaml")
+    extra = ROOT / "bench" / "realizations" / overlay.format(seed=seed)
+    cfg = config.merge(cfg, config.load_yaml(extra))
+    vcfg = tradeoff.variant_config(config.validate(cfg), variant)
+    listed = json.loads((res / "snapshots.json").read_text())["snapshots"]
+    snaps = [res / "snapshots" / CASE / Path(p).name for p in listed]
+    print(f"# {res}: case check of {len(snaps)} snapshots", file=sys.stderr)
+    stages.check_case(
+        snaps, vcfg, CASE, out, res / "figures" / f"{CASE}_checks.png",
+        run_summary=res / "simulate" / f"{CASE}.json",
+    )  # fmt: skip
 
 
 def _copy_group(results: Path, figures: Path, base: str, rerun: bool) -> list[str]:
@@ -249,6 +310,9 @@ def describe_group(
     print(f"== {name}: {len(runs)} realization(s), seeds {', '.join(r.label for r in runs)}")
     stats = {}
     for q in quantities(box):
+        if any(q not in r.values for r in runs):
+            print(f"   {q}: not in every run (a tradeoff variant has no baseline of its own)")
+            continue
         vals = np.array([r.values[q] for r in runs])
         per_run = []
         for r in runs:
@@ -372,6 +436,8 @@ def describe_box(box: Box, figures: Path) -> None:
     for b_name, b in others:
         print(f"== {b_name} minus {a_name}: difference of the means (Welch standard error)")
         for q in quantities(box):
+            if q not in a or q not in b:
+                continue
             (ma, sa, na), (mb, sb, nb) = a[q], b[q]
             se = math.sqrt(sa**2 / na + sb**2 / nb) if na > 1 and nb > 1 else math.nan
             if se > 0:

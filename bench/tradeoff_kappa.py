@@ -1,8 +1,10 @@
-"""The tradeoff of a scene, per method: each setting's kappa (model B, not divided by the
-baseline) per method and parcel size with its 95 % interval and the number of reliable bins
-it was fitted to, beside the setting's row of ``tradeoff.csv`` (the worst kappa error, the
-curve errors). The tradeoff's own table gives only the worst kappa over the methods; this
-says which method it was and whether the variant fitted kappa to the same bins.
+"""The tradeoff of a scene, per method: each setting's kappa (not divided by the baseline;
+over Wen & Yu in the form of the setting's resolved drag, the table's ``form``: model B for
+DPMFoam/MPPICFoam, A for the authors' recomputed drag) per method and parcel size with its
+95 % interval and the number of reliable bins it was fitted to, beside the setting's row of
+``tradeoff.csv`` (the worst kappa error, the curve errors). The tradeoff's own table gives
+only the worst kappa over the methods; this says which method it was and whether the variant
+fitted kappa to the same bins.
 
     .venv/bin/python bench/tradeoff_kappa.py results/<scene> --copy DIR [--config FILE ...]
     .venv/bin/python bench/tradeoff_kappa.py --from-copies DIR
@@ -39,11 +41,11 @@ SLICE = ["method", "filter_cells", "filter_dp", "phi_lo", "phi_hi", "ratio", "ra
          "ratio_hi", "reliable"]  # fmt: skip
 
 
-def corrections_slice(path: Path) -> pd.DataFrame:
-    """Model-B, z, n_p = 1 corrections in the phi_f bin holding ``PHI``: the rows the printout
-    sets beside the reference's (a few hundred bytes instead of the whole table)."""
+def corrections_slice(path: Path, form: str = FORM) -> pd.DataFrame:
+    """Model-``form``, z, n_p = 1 corrections in the phi_f bin holding ``PHI``: the rows the
+    printout sets beside the reference's (a few hundred bytes instead of the whole table)."""
     c = pd.read_csv(path)
-    c = c[(c["form"] == FORM) & (c["direction"] == "z") & (c["n_p"] == 1)]
+    c = c[(c["form"] == form) & (c["direction"] == "z") & (c["n_p"] == 1)]
     return c[(c["phi_lo"] <= PHI) & (PHI < c["phi_hi"])][SLICE]
 
 
@@ -89,6 +91,7 @@ def copy(results: Path, out: Path, configs: list[Path] | None = None) -> None:
     for setting in table["setting"]:
         if setting == "reference":
             continue
+        form = setting_form(table, setting)
         src = trade / setting / "analysis" / "kappa.csv"
         if src.exists():
             shutil.copy(src, out / f"{setting}_kappa.csv")
@@ -96,31 +99,49 @@ def copy(results: Path, out: Path, configs: list[Path] | None = None) -> None:
         if record is not None:
             corr = trade / setting / "analysis" / "corrections.csv"
             if corr.exists() and corr.stat().st_size > 1:
-                corrections_slice(corr).to_csv(out / f"{setting}_corrections.csv", index=False)
+                corrections_slice(corr, form).to_csv(out / f"{setting}_corrections.csv",
+                                                     index=False)  # fmt: skip
                 sliced = True
             if configs:
                 record["model"] = model_of(configs, setting)
             (out / f"{setting}_solver.json").write_text(json.dumps(record, indent=1) + "\n")
     if sliced:  # the reference's slice, once, beside the run variants' own
         ref = results / "analysis" / "corrections.csv"
-        corrections_slice(ref).to_csv(out / "reference_corrections.csv", index=False)
+        ref_form = setting_form(table, "reference")
+        corrections_slice(ref, ref_form).to_csv(out / "reference_corrections.csv", index=False)
 
 
-def kappa_rows(path: Path) -> pd.DataFrame:
-    """Model-B, not baseline-divided kappa per (method, n_p) of one setting."""
+RECOMPUTED = "analysis.resolved_force = recomputed"  # the knob whose drag is model A
+
+
+def setting_form(table: pd.DataFrame, setting: str) -> str:
+    """The Wen & Yu form of ``setting``'s resolved drag, over which its kappa is read: the
+    tradeoff table's column ``form``; in a table made before that column (every row compared
+    over model B), model A for the recomputed drag's knob, B otherwise."""
+    row = table.loc[table["setting"] == setting].iloc[0]
+    if "form" not in table:
+        return "A" if RECOMPUTED in str(row["knob"]) else FORM
+    value = row["form"]
+    return str(value) if isinstance(value, str) and value else FORM
+
+
+def kappa_rows(path: Path, form: str = FORM) -> pd.DataFrame:
+    """Model-``form``, not baseline-divided kappa per (method, n_p) of one setting."""
     try:
         k = pd.read_csv(path)
     except (FileNotFoundError, pd.errors.EmptyDataError):
         return pd.DataFrame(columns=["method", "n_p", "kappa", "kappa_lo", "kappa_hi", "n_bins"])
-    k = k[(k["form"] == FORM) & ~k["baseline_divided"].astype(bool)]
+    k = k[(k["form"] == form) & ~k["baseline_divided"].astype(bool)]
     return k[["method", "n_p", "kappa", "kappa_lo", "kappa_hi", "n_bins"]]
 
 
 def show(copies: Path) -> str:
     table = pd.read_csv(copies / "tradeoff.csv")
-    ref = kappa_rows(copies / "reference_kappa.csv").set_index(["method", "n_p"])
-    lines = [f"# {copies}: kappa (model {FORM}, not baseline-divided) per method and n_p"]
+    ref_form = setting_form(table, "reference")
+    ref = kappa_rows(copies / "reference_kappa.csv", ref_form).set_index(["method", "n_p"])
+    lines = [f"# {copies}: kappa (model {ref_form}, not baseline-divided) per method and n_p"]
     for row in table.itertuples():
+        form = setting_form(table, row.setting)
         lines.append(
             f"{row.setting} ({row.knob}): status {row.status}, CPU vs reference "
             f"{row.cost_ratio:.3g}; worst |dkappa| {row.kappa_abs_error:.3g} "
@@ -132,8 +153,18 @@ def show(copies: Path) -> str:
         solver = copies / f"{row.setting}_solver.json"
         if solver.exists():
             lines.append("  " + solver_line(json.loads(solver.read_text())))
+        if form != ref_form:
+            lines.append(
+                f"  kappa and corrections over Wen & Yu model {form}, the form of this "
+                f"setting's resolved drag (the reference's: model {ref_form})"
+            )
+            if "form" not in table:
+                lines.append(
+                    f"  (this table predates the column form: the row's errors above are over "
+                    f"model {ref_form} for this setting too, the kappa below over {form})"
+                )
         lines += width_lines(copies, row.setting)
-        k = kappa_rows(copies / f"{row.setting}_kappa.csv")
+        k = kappa_rows(copies / f"{row.setting}_kappa.csv", form)
         if k.empty and row.setting != "reference":
             lines.append("  no kappa (fewer than the widths a Delta_f -> inf fit needs)")
         for r in k.itertuples():

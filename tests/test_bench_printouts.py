@@ -440,6 +440,21 @@ def test_tradeoff_kappa_sets_each_method_beside_the_reference(tmp_path):
         "bins; against the reference -0.500 (reference from 8 bins)"
     ) in text
     assert "9.0" not in text and "7.0" not in text  # model B, not divided, only
+    # a table with the forms (2026-12-24 on): a setting compared in another form than the
+    # reference's (the recomputed drag, model A) has its kappa read in that form, and says so
+    (tmp_path / "rec_kappa.csv").write_text(
+        cols + "eulerian,A,False,1,2.6,2.5,2.7,8\neulerian,B,False,1,2.9,2.8,3.0,8\n"
+    )
+    lines = row.splitlines()
+    lines[0] += ",form"
+    lines[1:] = [x + ",B" for x in lines[1:]] + ["rec,recomputed,ok,1,0.4,4,0.1,1,2,0.1,1,8,A"]
+    (tmp_path / "tradeoff.csv").write_text("\n".join(lines) + "\n")
+    text = mod.show(tmp_path)
+    assert (
+        "  kappa and corrections over Wen & Yu model A, the form of this setting's resolved "
+        "drag (the reference's: model B)\n"
+        "  eulerian n_p=1: kappa 2.600 [2.500, 2.700] from 8 bins; against the reference -0.400"
+    ) in text
 
 
 def test_tradeoff_kappa_sets_a_variants_solver_run_beside_the_cost_model(tmp_path):
@@ -609,6 +624,59 @@ def test_realizations_copies_a_rerun_of_a_committed_scene_beside_it(tmp_path):
         "   solver job's wall time (these copies; Snakemake's benchmark): seed 1 (rerun) 350 s"
         in out
     )
+
+
+def test_realizations_sets_a_tradeoff_variant_of_each_seed_beside_the_seeds(tmp_path):
+    """`clusters-2l`'s surrogates-off variant (results/clusters-2l-seed<N>/tradeoff/
+    no_surrogates) is copied as clusters-2l-nosurrogates-seed<N> and set beside the scene's
+    seeds as a group of its own; its kappa has no baseline-divided rows (a variant has no
+    baseline), which is said, and left out of the difference of the means."""
+    figures, results = tmp_path / "figures", tmp_path / "results"
+    (figures / "realizations").mkdir(parents=True)
+    for seed, e9 in ((2, 0.46), (3, 0.47)):
+        _realization(figures / "realizations", f"clusters-2l-seed{seed}", e9, kappa=2.8)
+    for seed, e9 in ((2, 0.36), (3, 0.37), (4, 0.38)):
+        res = results / f"clusters-2l-seed{seed}" / "tradeoff" / "no_surrogates"
+        for d in ("checks", "analysis", "benchmarks"):
+            (res / d).mkdir(parents=True)
+        if seed == 4:  # a variant whose analysis has not run: not copied
+            continue
+        (res / "snapshots.json").write_text('{"snapshots": [], "failed": null}')
+        _realization(tmp_path, "variant", e9, half=0.01, kappa=2.6)
+        (tmp_path / "variant_d50_phi0.100.json").rename(res / "checks" / "d50_phi0.100.json")
+        (tmp_path / "variant_corrections.csv").rename(res / "analysis" / "corrections.csv")
+        kap = pd.read_csv(tmp_path / "variant_kappa.csv")
+        kap[~kap.baseline_divided].to_csv(res / "analysis" / "kappa.csv", index=False)
+        (res / "benchmarks" / "run.tsv").write_text(f"s\th:m:s\n{500 + seed}\t0:08:20\n")
+    out = _run(
+        "bench/realizations.py", "--figures", str(figures), "--copy", str(results)
+    ).splitlines()
+    copies = sorted(p.name for p in (figures / "realizations").glob("*nosurrogates*"))
+    assert copies == [
+        f"clusters-2l-nosurrogates-seed{s}_{f}"
+        for s in (2, 3)
+        for f in ("benchmark.tsv", "corrections.csv", "d50_phi0.100.json", "kappa.csv")
+    ]
+    assert "== surrogates off (clusters-2l-nosurrogates): 2 realization(s), seeds 2, 3" in out
+    assert any(x.startswith("   eulerian 9 d_p: 0.360 [0.350, 0.370]; 0.370 [0.360, 0.380] |")
+               for x in out)  # fmt: skip
+    assert (
+        "   kappa eulerian: 2.600 [2.500, 2.700]; 2.600 [2.500, 2.700] | mean 2.600"
+        in "\n".join(out)
+    )
+    said = "not in every run (a tradeoff variant has no baseline of its own)"
+    assert f"   kappa eulerian divided: {said}" in out
+    assert (
+        "   solver job's wall time (these copies; Snakemake's benchmark): "
+        "seed 2 502 s, seed 3 503 s" in out
+    )
+    # the difference of the means: 0.365 - 0.465 over sqrt(2 x 0.00005 / 2) = 0.00707
+    head = out.index(
+        "== surrogates off minus seeds 2-6: difference of the means (Welch standard error)"
+    )
+    diffs = out[head + 1 :]
+    assert "   eulerian 9 d_p: -0.100 (-14.1 standard errors)" in diffs
+    assert not any(x.startswith("   kappa eulerian divided") for x in diffs)
 
 
 def test_tradeoff_kappa_sets_a_run_variants_corrections_beside_the_references(tmp_path):

@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from coarsedrag import config, tradeoff
+from coarsedrag import config, stages, tradeoff
 
 from .conftest import needs_openfoam
 
@@ -185,6 +185,50 @@ def test_compare_measures_errors_in_reference_halfwidths(tmp_path):
     ) in text
     assert "far (b): saves 90 % CPU; 4.0x the reference's 95 % half-width away" in text
     assert tradeoff.plot(nokappa, tmp_path / "nokappa.png").stat().st_size > 0  # it draws
+
+
+def _two_forms(d: Path, a: tuple[float, float], b: tuple[float, float]) -> Path:
+    """An analysis whose tables hold both Wen & Yu forms: (kappa, shift) ``a`` in form A,
+    ``b`` in form B."""
+    for form, (kappa, shift) in (("A", a), ("B", b)):
+        _analysis(d / form, kappa, shift)
+    d.mkdir(exist_ok=True)
+    for name in ("kappa.csv", "extrapolation.csv", "corrections.csv"):
+        frames = [pd.read_csv(d / f / name).assign(form=f) for f in ("A", "B")]
+        pd.concat(frames).to_csv(d / name, index=False)
+    return d
+
+
+def test_a_recomputed_variant_is_compared_in_its_own_drags_form(tmp_path):
+    """The authors' recomputed drag is Wen & Yu model A on a model-B solver: its corrections
+    are read over model A (its one-cell filter gives 1 there), the reference's over B."""
+    ref = _two_forms(tmp_path / "ref", a=(3.5, 0.3), b=(0.5, 0.0))
+    rec = _two_forms(tmp_path / "rec", a=(0.5, 0.0), b=(0.9, -0.1))
+    args = (
+        ref,
+        {"recomputed": rec},
+        {"reference": (100.0, 10.0), "recomputed": (100.0, 5.0)},
+        {"recomputed": "filter"},
+        {"recomputed": "analysis.resolved_force = recomputed"},
+    )
+    table = tradeoff.compare(*args, form="B", forms={"recomputed": "A"}).set_index("setting")
+    assert table.loc["recomputed", "kappa_abs_error"] == pytest.approx(0.0)
+    assert table.loc["recomputed", "curve_rms_error"] == pytest.approx(0.0)
+    assert table.loc["recomputed", "width_curve_rms_error"] == pytest.approx(0.0)
+    assert list(table["form"]) == ["B", "A"]
+    text = tradeoff.verdicts(table.reset_index())
+    assert text[0].endswith(
+        "(its corrections over Wen & Yu model A, its drag's; the reference's over B)"
+    )
+    # one form for both, as before: the variant's model-A drag over model B
+    both_b = tradeoff.compare(*args, form="B").set_index("setting")
+    assert both_b.loc["recomputed", "kappa_abs_error"] == pytest.approx(0.8)  # 2 x (0.9 - 0.5)
+    # the form each setting is read in: its resolved drag's
+    cfg = config.load("clusters-2l")
+    assert stages.primary_form(cfg) == "B"
+    assert stages.primary_form(tradeoff.variant_config(cfg, "recomputed")) == "A"
+    assert stages.primary_form(tradeoff.variant_config(cfg, "no_surrogates")) == "B"
+    assert stages.primary_form({**cfg, "backend": "cfdem"}) == "A"
 
 
 def test_width_curves_are_compared_with_the_interpolated_reference():

@@ -210,10 +210,15 @@ def group_name(d_p: float) -> str:
 
 
 def primary_form(cfg: Mapping[str, Any]) -> str:
-    """The Wen & Yu form the figures normalise by: the fine solver's unless configured."""
+    """The Wen & Yu form the figures normalise by, unless configured: that of the resolved
+    drag, so that a one-cell filter gives 1 — the fine solver's under ``analysis.
+    resolved_force: solver`` (A for CFDEM, B for DPMFoam/MPPICFoam), model A under the
+    authors' ``recomputed`` convention (its drag is Wen & Yu model A whatever the solver)."""
     choice = cfg["analysis"].get("drag_form", "solver")
     if choice != "solver":
         return str(choice)
+    if cfg["analysis"].get("resolved_force", "solver") == "recomputed":
+        return "A"
     return "A" if cfg["backend"] == "cfdem" else "B"
 
 

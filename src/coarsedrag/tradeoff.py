@@ -377,6 +377,7 @@ def compare(
     knobs: Mapping[str, str],
     form: str = "B",
     failed: Mapping[str, str] | None = None,
+    forms: Mapping[str, str] | None = None,
 ) -> pd.DataFrame:
     """One row per setting (the reference first): cost and error against the reference.
 
@@ -386,9 +387,13 @@ def compare(
 
     ``reference`` and each variant dir hold ``kappa.csv`` and ``extrapolation.csv``; ``costs``
     maps a name (and ``"reference"``) to (solver, post-processing) CPU-seconds. Compared:
-    the raw corrections (not divided by a baseline) normalised by Wen & Yu in ``form``."""
+    the raw corrections (not divided by a baseline), each setting's normalised by Wen & Yu
+    in its own form (``forms``: name -> "A" or "B", ``form`` for a name not in it; that of
+    its resolved drag, ``stages.primary_form``: the authors' recomputed drag is model A
+    whatever the solver's form), the row's ``form``."""
+    forms = dict(forms or {})
 
-    def read(d: Path) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+    def read(d: Path, form: str) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
         def csv(name: str) -> pd.DataFrame:
             try:
                 frame = pd.read_csv(Path(d) / name)
@@ -402,11 +407,11 @@ def compare(
 
         return csv("kappa.csv"), csv("extrapolation.csv"), csv("corrections.csv")
 
-    ref_k, ref_e, ref_c = read(reference)
+    ref_k, ref_e, ref_c = read(reference, forms.get("reference", form))
     ref_cost = sum(costs["reference"])
     rows = []
     for name, d in [("reference", reference), *variant_dirs.items()]:
-        k, e, c = read(d)
+        k, e, c = read(d, forms.get(name, form))
         dk, dk_s = _kappa_errors(ref_k, k)
         rms, rms_s, bins = _curve_errors(ref_e, e)
         wrms, wrms_s, points = _width_curve_errors(ref_c, c)
@@ -418,6 +423,7 @@ def compare(
                 "knob": knobs.get(name, "reference scene"),
                 "kind": kinds.get(name, "reference"),
                 "status": str(message) if message else "ok",
+                "form": forms.get(name, form),
                 "solver_cpu_s": solver,
                 "post_cpu_s": post,
                 "cost_ratio": (solver + post) / ref_cost if ref_cost > 0 else float("nan"),
@@ -473,6 +479,12 @@ def verdicts(table: pd.DataFrame) -> list[str]:
             cost_word = f"costs {-100 * saving:.0f} % more"
         if ref_kappa and np.isfinite(err) and not np.isfinite(row.kappa_error_in_ref_halfwidths):
             verdict += " (on the curves alone: no kappa to compare)"
+        ref_form, own = str(getattr(table.iloc[0], "form", "")), str(getattr(row, "form", ""))
+        if own and own != ref_form:  # e.g. the recomputed drag is model A on a model-B solver
+            verdict += (
+                f" (its corrections over Wen & Yu model {own}, its drag's; the reference's "
+                f"over {ref_form})"
+            )
         out.append(f"{row.setting} ({row.knob}): {cost_word} CPU; {verdict}")
     return out
 
@@ -641,6 +653,7 @@ def compare_stage(inputs: Any, cfg: Mapping[str, Any], outputs: Any) -> pd.DataF
         {name: knob_text(overrides[name]) for name in kinds},
         form=stages.primary_form(cfg),
         failed=failed,
+        forms={name: stages.primary_form(variant_config(cfg, name)) for name in kinds},
     )
     with atomic.output(outputs.table) as tmp:
         table.to_csv(tmp, index=False)
