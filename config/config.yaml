@@ -46,7 +46,7 @@ analysis:
   mapping: kernel           # particles to cells for `recomputed`: kernel | trilinear
   filtered_interpolation: consistent  # filtered values at particles: consistent | trilinear
   estimator: force_ratio    # bin value: force_ratio | coefficient_ratio (paper) | mean_ratio (authors)
-  drag_form: solver         # Wen & Yu form of the figures: solver | A (paper) | B (OpenFOAM)
+  drag_form: solver         # Wen & Yu form of the figures: solver (the resolved drag's) | A (paper) | B (OpenFOAM)
   directions: [z]
   phi_bin_width: 0.02
   phi_bin_max: 0.64

@@ -176,7 +176,7 @@ properties:
       drag_form:
         enum: [solver, A, B]
         default: solver
-        description: "Wen & Yu form of the figures' normalisation: solver = the fine solver's (B for DPMFoam/MPPICFoam, A for CFDEM); both are always in the tables and summary.json"
+        description: "Wen & Yu form of the figures' normalisation: solver = the resolved drag's (the fine solver's under resolved_force solver: B for DPMFoam/MPPICFoam, A for CFDEM; A under recomputed), so a one-cell filter gives 1; both are always in the tables and summary.json"
       parcel_seed_fraction:
         type: number
         exclusiveMinimum: 0
