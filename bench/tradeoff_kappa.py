@@ -152,7 +152,7 @@ def show(copies: Path) -> str:
         )
         solver = copies / f"{row.setting}_solver.json"
         if solver.exists():
-            lines.append("  " + solver_line(json.loads(solver.read_text())))
+            lines.append("  " + solver_line(json.loads(solver.read_text()), row.status == "ok"))
         if form != ref_form:
             lines.append(
                 f"  kappa and corrections over Wen & Yu model {form}, the form of this "
@@ -205,12 +205,20 @@ def width_lines(copies: Path, setting: str) -> list[str]:
     return lines
 
 
-def solver_line(r: dict) -> str:
+def solver_line(r: dict, whole: bool = True) -> str:
+    """A run variant's solver totals beside the cost model's; ``whole``: the run reached its
+    end (a stalled or dead one is set beside the model's whole run without a ratio)."""
     text = (
         f"solver: {r['wall_s']:.0f} s wall, {r['cpu_s_rank0']:.0f} CPU-s on rank 0, "
         f"{r['steps']} fluid steps in {r['starts']} solver starts (per-step record)"
     )
     m = r.get("model")
+    if m and not whole:
+        model_s = float(m["core_hours"]) * 3600.0 / int(m["tasks"])
+        return text + (
+            f" until it stopped; the cost model's whole run without its {m['safety']:g} safety "
+            f"factor: {model_s:.0f} s in {m['cfd_steps']} steps (no ratio: the run did not end)"
+        )
     if m:
         model_s = float(m["core_hours"]) * 3600.0 / int(m["tasks"])
         text += (

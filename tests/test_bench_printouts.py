@@ -151,6 +151,11 @@ def _run(*args: str) -> str:
             ["--from-copies", "bench/figures/clusters-2l-seed5_tradeoff"],
             "clusters-2l-seed5_tradeoff.txt",
         ),
+        (
+            "tradeoff_kappa.py",
+            ["--from-copies", "bench/figures/clusters-small-seed2_tradeoff"],
+            "clusters-small-seed2_tradeoff.txt",
+        ),
     ],
 )
 def test_the_committed_printout_is_what_the_script_prints(script, args, printout):
@@ -476,6 +481,12 @@ def test_tradeoff_kappa_sets_a_variants_solver_run_beside_the_cost_model(tmp_pat
     line = mod.solver_line(record)
     assert "4 s wall, 4 CPU-s on rank 0, 3 fluid steps in 2 solver starts" in line
     assert "without its 1.5 safety factor 2 s in 6 steps: measured/model 2.00 (steps 0.50)" in line
+    # a run that stalled or died is set beside the model's whole run, without a ratio
+    line = mod.solver_line(record, whole=False)
+    assert line.endswith(
+        "2 solver starts (per-step record) until it stopped; the cost model's whole run "
+        "without its 1.5 safety factor: 2 s in 6 steps (no ratio: the run did not end)"
+    )
 
 
 def _realization(

@@ -198,6 +198,34 @@ def test_a_solver_that_stops_advancing_is_stopped_and_named(tmp_path):
     assert caught.value.kind == "stalled"
     assert time.monotonic() - start < 30
     assert "stopped a stalled solver" in log.getvalue()
+    assert str(caught.value).endswith("shorten solver.cfl")  # Courant 1.1: the step's length
+
+
+def test_a_stall_with_over_packed_parcels_says_so(tmp_path):
+    """MPPICFoam without its collision surrogates stalled in the `clusters` box at Courant 0.5
+    with a cell at solid fraction 0.81 (2026-12-24): the message names the packing, not the
+    step."""
+    import io
+
+    script = tmp_path / "hang.py"
+    script.write_text(
+        "import sys, time\n"
+        "for t, f in ((0.1, 0.55), (0.2, 0.814486984264)):\n"
+        "    print(f'Time = {t}'); print('Courant Number mean: 0.16 max: 0.51')\n"
+        "    print(f'    Max cell volume fraction        = {f}')\n"
+        "    sys.stdout.flush()\n"
+        "    time.sleep(0.05)\n"
+        "time.sleep(120)\n"
+    )
+    with pytest.raises(runner.SolverFailed) as caught:
+        runner._stream(
+            [sys.executable, str(script)], tmp_path, io.StringIO(), 1.0, io.StringIO(),
+            stall=(1.0, 5.0),
+        )  # fmt: skip
+    text = str(caught.value)
+    assert "last Courant number mean 0.16, max 0.51; densest cell's solid fraction 0.814." in text
+    assert "above random close packing (0.64) holds over-packed parcels" in text
+    assert "shorten solver.cfl" not in text
 
 
 @pytest.mark.parametrize(

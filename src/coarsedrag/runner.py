@@ -27,6 +27,10 @@ from .readers import openfoam
 TIME_LINE = re.compile(r"^Time = ([0-9.eE+-]+)\s*$")
 MOMENTUM_LINE = re.compile(r"^\s*Linear momentum\s*=\s*\(([^)]*)\)")
 COURANT_LINE = re.compile(r"^Courant Number mean:\s*(\S+)\s+max:\s*(\S+)")
+# MPPICFoam's cloud summary, each step: the densest cell's solid fraction
+PACKING_LINE = re.compile(r"^\s*Max cell volume fraction\s*=\s*(\S+)")
+# random close packing of monodisperse spheres: a cell above it holds over-packed parcels
+CLOSE_PACKING = 0.64
 EXEC_LINE = re.compile(r"^ExecutionTime = ([0-9.eE+-]+) s\s+ClockTime = ([0-9.eE+-]+) s")
 SUBCYCLE_LINE = re.compile(r"^\s*(\d+) move-collide subCycles")
 STEPS = "coarsedrag.steps"  # postProcessing/<this>/<start>/steps.dat: the per-step record
@@ -316,6 +320,7 @@ def _stream(
             "# Time  ExecutionTime [CPU-s]  ClockTime [s]  collision sub-cycles  Courant max\n"
         )
     subcycles, co_max = 1, float("nan")
+    packed: float | None = None  # the densest cell's solid fraction MPPICFoam last printed
     with subprocess.Popen(
         cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=foam_env(), text=True
     ) as proc:
@@ -338,6 +343,13 @@ def _stream(
                 if mom:
                     rows.write(f"{t!r} {mom.group(1)}\n")
                     continue
+            pk = PACKING_LINE.match(line)
+            if pk:
+                try:
+                    packed = float(pk.group(1))
+                except ValueError:
+                    pass
+                continue
             co = COURANT_LINE.match(line)
             if co:
                 courant = f"mean {co.group(1)}, max {co.group(2)}"
@@ -377,9 +389,10 @@ def _stream(
             "stalled",
             f"{cmd[0]} stalled in {cwd}: no new time step for {watch.stalled_for:.0f} s "
             f"(limit {watch.limit:.0f} s: {stall[1]:g} x its slowest step, at least "
-            f"{stall[0]:g} s) after t = {t} s; last Courant number {courant}. Stopped; the "
-            "written times are kept. A Courant number near or above 1 means the step is too "
-            "long for the flow (clusters raise the slip): shorten solver.cfl",
+            f"{stall[0]:g} s) after t = {t} s; last Courant number {courant}"
+            + ("" if packed is None else f"; densest cell's solid fraction {packed:.3g}")
+            + ". Stopped; the written times are kept. "
+            + _stall_advice(co_max, packed),
         )
     if proc.returncode != 0:
         message = (
@@ -390,6 +403,27 @@ def _stream(
             raise SolverError(message)
         raise SolverFailed("died", message)
     return courant_max
+
+
+def _stall_advice(courant_max: float, packed: float | None) -> str:
+    """What a stall's last printed state points to: parcels packed beyond random close
+    packing (MPPICFoam without its collision surrogates, in the `clusters` boxes), or a step
+    too long for the flow (a Courant number near 1)."""
+    if packed is not None and packed > CLOSE_PACKING:
+        return (
+            f"A cell above random close packing ({CLOSE_PACKING:g}) holds over-packed "
+            "parcels: the particle-phase models did not keep them apart (MP-PIC without its "
+            "damping and isotropy models, or a weak packing stress: solver.mppic)"
+        )
+    if courant_max >= 0.8:
+        return (
+            "A Courant number near or above 1 means the step is too long for the flow "
+            "(clusters raise the slip): shorten solver.cfl"
+        )
+    return (
+        "Neither the Courant number nor the packing points to a cause; the solver's log "
+        "holds its last step"
+    )
 
 
 def _set_entry(control: Path, key: str, value: str) -> None:
