@@ -104,6 +104,7 @@ def _run(*args: str) -> str:
         # the grid controls' files sit beside these scripts' inputs: neither takes them up
         ("psolid_controls.py", [], "psolid_controls.txt"),
         ("realizations.py", [], "realizations.txt"),
+        ("method_split.py", [], "method_split.txt"),
         # the clusters rerun of 2026-12-24: its summary, its cost against the model, the machine
         (
             "clusters_summary.py",
@@ -718,3 +719,37 @@ def test_tradeoff_kappa_sets_a_run_variants_corrections_beside_the_references(tm
     ]
     assert mod.width_lines(tmp_path, "seeds") == []  # no slice kept: nothing printed
     assert mod.width_lines(tmp_path, "reference") == []  # printed beside each variant only
+
+
+def test_method_split_takes_apart_the_engines_own_eulerian_and_lagrangian_bins(tmp_path):
+    """On a heterogeneous snapshot the script's E and L are the filtering engine's Eulerian
+    and Lagrangian corrections bin by bin (Wen & Yu B, z, n_p = 1), the numerators total the
+    same drag, and L frozen = E x drag / model holds."""
+    from coarsedrag import binning, config, snapshot, stages
+
+    from .conftest import random_snapshot
+
+    mod = bench_script("method_split")
+    path = snapshot.write(
+        tmp_path / "001.h5", random_snapshot(seed=3, shape=(10, 10, 12), n=4000), paraview=False
+    )
+    cfg = config.validate(config.load("smoke"))
+    cfg["analysis"]["filter_cells"] = [1, 3, 5]
+    cfg["analysis"]["phi_bin_width"] = mod.BIN
+    table = binning.corrections(stages.filter_snapshot(path, cfg, tmp_path / "t.parquet"))
+    table = table[(table.form == "B") & (table.direction == "z") & (table.n_p == 1)]
+    sums = mod.snapshot_sums(path, (3, 5))
+    compared = 0
+    for r in sums.itertuples():
+        for method, value in (("eulerian", r.n_box / r.d_box), ("lagrangian", r.n_own / r.d_lag)):
+            row = table[(table.method == method) & (table.filter_cells == r.width)
+                        & np.isclose(table.phi_lo, r.phi_lo)]  # fmt: skip
+            if len(row):
+                assert value == pytest.approx(float(row.ratio.iloc[0]), rel=1e-9)
+                compared += 1
+        drag = (r.n_own / r.phi_own) / (r.n_box / r.phi_box)
+        model = (r.d_own / r.phi_own) / (r.d_box / r.phi_box)
+        assert r.n_own / r.d_own == pytest.approx(r.n_box / r.d_box * drag / model)
+    assert compared >= 10  # both methods, both widths, the bins both hold
+    for _, g in sums.groupby("width"):
+        assert g.n_own.sum() == pytest.approx(g.n_box.sum(), rel=1e-12)
