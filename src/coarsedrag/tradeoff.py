@@ -500,6 +500,7 @@ def plot(table: pd.DataFrame, out: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import matplotlib.ticker
+    import matplotlib.transforms
 
     fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
     ref_kappa = bool(np.isfinite(table.iloc[0].kappa_error_in_ref_halfwidths))
@@ -552,8 +553,10 @@ def plot(table: pd.DataFrame, out: Path) -> Path:
         ticks = [t for t in finer if lo <= t <= hi]
     ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
     ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-    # at the costly end, where the reference sits below the line, clear of the cheap points
-    ax.text(hi, 1.0, "reference 95 % half-width ", va="bottom", ha="right", fontsize=8)
+    # outside the axes, at the line's height: clear of every point
+    ax.text(1.01, 1.0, "reference\n95 %\nhalf-width", va="center", ha="left", fontsize=7,
+            transform=matplotlib.transforms.blended_transform_factory(ax.transAxes,
+                                                                      ax.transData))  # fmt: skip
     ax.set_xlabel("CPU cost relative to the reference")
     ax.set_ylabel("error / reference 95 % half-width\n(worst of kappa and the curves)")
     ax.set_ylim(bottom=-0.08 * max(1.0, ax.get_ylim()[1]))
