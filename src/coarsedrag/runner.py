@@ -415,7 +415,9 @@ def _stall_advice(courant_max: float, packed: float | None) -> str:
             "parcels: the particle-phase models did not keep them apart (MP-PIC without its "
             "damping and isotropy models, or a weak packing stress: solver.mppic)"
         )
-    if courant_max >= 0.8:
+    from . import checks
+
+    if courant_max >= 0.8 * checks.COURANT_LIMIT:  # near the scheme's limit, or above it
         return (
             "A Courant number near or above 1 means the step is too long for the flow "
             "(clusters raise the slip): shorten solver.cfl"
