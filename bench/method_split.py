@@ -43,13 +43,12 @@ import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "bench" / "figures" / "method_split"
-BIN = 0.02  # the analysis's phi_f bin width (analysis.phi_bin_width)
 WIDTHS = (3, 5)  # filter widths in cells
 SUMS = ["n_box", "n_own", "d_box", "d_own", "d_lag", "phi_own", "phi_box", "cells"]
 
 
-def snapshot_sums(path: Path, widths: tuple[int, ...] = WIDTHS) -> pd.DataFrame:
-    """Per (width, phi_f bin) the sums of one snapshot (z direction, Wen & Yu B)."""
+def snapshot_sums(path: Path, bin_width: float, widths: tuple[int, ...] = WIDTHS) -> pd.DataFrame:
+    """Per (width, phi_f bin of ``bin_width``) the sums of one snapshot (z, Wen & Yu B)."""
     from coarsedrag import coarsening, filtering, snapshot
 
     snap = snapshot.read(path)
@@ -78,7 +77,7 @@ def snapshot_sums(path: Path, widths: tuple[int, ...] = WIDTHS) -> pd.DataFrame:
             pf, np.linalg.norm(rel, axis=1), snap.d_p, snap.rho_g, snap.mu_g, volume=False
         )["B"]
         d_lag = np.bincount(cell_of, b_p * rel[:, 2], minlength=phi_f.size) / v_cell
-        k = np.floor(phi_f.ravel() / BIN + 1e-9).astype(np.int64)
+        k = np.floor(phi_f.ravel() / bin_width + 1e-9).astype(np.int64)
         fields = {"n_box": n_box, "n_own": n_own, "d_box": d_box, "d_own": d_own,
                   "phi_own": st.phi, "phi_box": phi_f}  # fmt: skip
         out = {name: np.bincount(k, f.ravel()) for name, f in fields.items()}
@@ -86,7 +85,7 @@ def snapshot_sums(path: Path, widths: tuple[int, ...] = WIDTHS) -> pd.DataFrame:
         out["cells"] = np.bincount(k).astype(float)
         for b in range(len(out["cells"])):
             if out["cells"][b] > 0:
-                rows.append({"width": w, "phi_lo": round(b * BIN, 6),
+                rows.append({"width": w, "phi_lo": round(b * bin_width, 6),
                              **{name: out[name][b] for name in SUMS}})  # fmt: skip
     return pd.DataFrame(rows)
 
@@ -95,15 +94,17 @@ def compute(results: Path, name: str, out: Path = OUT) -> Path:
     files = sorted((results / "snapshots").glob("*/[0-9]*.h5"))  # not the baseline ones
     if not files:
         raise SystemExit(f"{results / 'snapshots'}: no snapshots (*/*.h5)")
+    stored = pd.read_csv(results / "analysis" / "corrections.csv")
+    # the scene's own phi_f bins (analysis.phi_bin_width), so the sums meet its table bin by bin
+    bin_width = round(float(np.median(stored.phi_hi - stored.phi_lo)), 9)
     parts = []
     for f in files:
         print(f"# {f}", file=sys.stderr)
-        parts.append(snapshot_sums(f))
+        parts.append(snapshot_sums(f, bin_width))
     total = pd.concat(parts).groupby(["width", "phi_lo"], as_index=False)[SUMS].sum()
     total.insert(0, "snapshots", len(files))
     out.mkdir(parents=True, exist_ok=True)
     total.to_csv(out / f"{name}.csv", index=False)
-    stored = pd.read_csv(results / "analysis" / "corrections.csv")
     stored = stored[(stored.form == "B") & (stored.direction == "z") & (stored.n_p == 1)
                     & stored.method.isin(["eulerian", "lagrangian"])]  # fmt: skip
     cols = ["method", "filter_cells", "filter_dp", "phi_lo", "ratio"]

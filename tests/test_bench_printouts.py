@@ -735,10 +735,10 @@ def test_method_split_takes_apart_the_engines_own_eulerian_and_lagrangian_bins(t
     )
     cfg = config.validate(config.load("smoke"))
     cfg["analysis"]["filter_cells"] = [1, 3, 5]
-    cfg["analysis"]["phi_bin_width"] = mod.BIN
+    cfg["analysis"]["phi_bin_width"] = 0.025  # not the default: the bins are the caller's
     table = binning.corrections(stages.filter_snapshot(path, cfg, tmp_path / "t.parquet"))
     table = table[(table.form == "B") & (table.direction == "z") & (table.n_p == 1)]
-    sums = mod.snapshot_sums(path, (3, 5))
+    sums = mod.snapshot_sums(path, 0.025, (3, 5))
     compared = 0
     for r in sums.itertuples():
         for method, value in (("eulerian", r.n_box / r.d_box), ("lagrangian", r.n_own / r.d_lag)):
