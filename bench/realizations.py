@@ -2,10 +2,15 @@
 same scene from other LIGGGHTS packings (bench/realizations/seed*.yaml), each through the whole
 workflow; likewise the limiter control (bench/mppic-nolimit.yaml) and the pSolid 0.6 Pa control
 (bench/mppic-psolid0p6.yaml, the stress that meets DEM's 9 d_p correction in this box), each
-with realizations of its own (bench/realizations/nolimit-seed*.yaml, psolid0p6-seed*.yaml).
+with realizations of its own (bench/realizations/nolimit-seed*.yaml, psolid0p6-seed*.yaml);
+and the two collision surrogates one at a time (bench/mppic-damping-only.yaml,
+bench/mppic-isotropy-only.yaml and their bench/realizations/*only-seed*.yaml): with both off
+this box stalls, so which of them makes the structures and the spread between runs?
 Beside them `clusters-2l`'s seeds (bench/realizations/2l-seed*.yaml), with the MPPIC collision
 surrogates off on the same packings as a group of their own (the tradeoff's `no_surrogates`
-variant of each seed, bench/tradeoff-surrogates-knob.yaml), and `clusters` (3 L
+variant of each seed, bench/tradeoff-surrogates-knob.yaml) and with one of the two on
+(bench/realizations/2l-dampingonly-seed*.yaml, 2l-isotropyonly-seed*.yaml; each group set
+against both the seeds' and the surrogates-off runs), and `clusters` (3 L
 across) with a rerun of its committed run: the scene as it stands, run again from the same
 packing (results/clusters, copied as `clusters-rerun`). Two questions: does one run's 95 %
 interval hold the spread between runs, and are the controls' shifts (the limiter, pSolid, DEM
@@ -73,6 +78,8 @@ class Box:
     # results/<scene> of a scene whose run is committed is a rerun of it (seed 1 again),
     # copied as <scene>-rerun and counted in the group
     rerun: bool = False
+    # the groups every other group is set against, in turn (default: the first group)
+    references: tuple[str, ...] = ()
 
 
 BOXES = (
@@ -82,6 +89,8 @@ BOXES = (
             "limiter off": "clusters-small-nolimit",
             "pSolid 0.6 Pa": "clusters-small-psolid0p6",
             "restarts": "clusters-small-restart",
+            "damping only": "clusters-small-dampingonly",
+            "isotropy only": "clusters-small-isotropyonly",
         },
         (9.0, 15.0),
         controls=("clusters-small-psolid0p3", "clusters-small-psolid1"),
@@ -91,11 +100,17 @@ BOXES = (
     # 2-6 restart every 200 steps from sorted parcels (the scene's settings since 2026-12-21):
     # it is set beside them, not among them
     Box(
-        {"seeds 2-6": "clusters-2l", "surrogates off": "clusters-2l-nosurrogates"},
+        {
+            "seeds 2-6": "clusters-2l",
+            "surrogates off": "clusters-2l-nosurrogates",
+            "damping only": "clusters-2l-dampingonly",
+            "isotropy only": "clusters-2l-isotropyonly",
+        },
         (9.0, 15.0, 21.0),
         kappa=True,
         controls=("clusters-2l",),
         base_run=False,
+        references=("seeds 2-6", "surrogates off"),
     ),
     # clusters (3 L across): its committed run went to 38 tau_p unsorted, then was extended
     # from that write to 52 with sorted restarts (2026-12-21); its rerun (2026-12-24) is
@@ -393,8 +408,8 @@ def plot(figures: Path, out: Path, box: Box = BOXES[0]) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
-    colours = ("tab:blue", "tab:orange", "tab:green", "tab:purple")
+    fig, axes = plt.subplots(1, 2, figsize=(10, 5), sharey=True)
+    colours = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:red", "tab:brown")
     for (name, base), colour in zip(box.groups.items(), colours, strict=True):
         for k, run in enumerate(group_runs(figures, base, box)):
             found = files(figures, run.scene)
@@ -414,8 +429,10 @@ def plot(figures: Path, out: Path, box: Box = BOXES[0]) -> None:
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("filtered drag correction (Wen & Yu B)")
     base = next(iter(box.groups.values()))
-    axes[0].legend(title=f"{base}, one line per packing seed")
-    fig.tight_layout()
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=8,
+               title=f"{base}, one line per packing seed")  # fmt: skip
+    fig.tight_layout(rect=(0, 0.14, 1, 1))  # the legend below the panels, off the curves
     fig.savefig(out, dpi=120)
     plt.close(fig)
 
@@ -432,18 +449,15 @@ def describe_box(box: Box, figures: Path) -> None:
         if not runs:
             continue
         group_stats[name] = describe_group(f"{name} ({base})", runs, figures, box)
-    (a_name, a), *others = group_stats.items()
-    for b_name, b in others:
-        print(f"== {b_name} minus {a_name}: difference of the means (Welch standard error)")
-        for q in quantities(box):
-            if q not in a or q not in b:
+    a_name = next(iter(group_stats))
+    refs = [r for r in (box.references or (a_name,)) if r in group_stats]
+    for k, ref in enumerate(refs):
+        a = group_stats[ref]
+        for b_name, b in group_stats.items():
+            if b_name in refs[: k + 1]:
                 continue
-            (ma, sa, na), (mb, sb, nb) = a[q], b[q]
-            se = math.sqrt(sa**2 / na + sb**2 / nb) if na > 1 and nb > 1 else math.nan
-            if se > 0:
-                print(f"   {q}: {mb - ma:+.3f} ({(mb - ma) / se:+.1f} standard errors)")
-            else:  # one run in a group, or none of the runs differ
-                print(f"   {q}: {mb - ma:+.3f} (no spread between runs to set it against)")
+            compare_groups(ref, a, b_name, b, box)
+    a = group_stats[a_name]
     singles = [(s, files(figures, s)) for s in (*box.controls, *[box.judge] * bool(box.judge))]
     singles = [(s, read_run(*f, s, 1, box)) for s, f in singles if f]
     if singles:
@@ -459,6 +473,33 @@ def describe_box(box: Box, figures: Path) -> None:
         print("   " + " | ".join(group_stats))
         for q in quantities(box):
             print(f"   {q}: " + " | ".join(against(judge, st[q], q) for st in group_stats.values()))
+
+
+def compare_groups(
+    a_name: str,
+    a: dict[str, tuple[float, float, int]],
+    b_name: str,
+    b: dict[str, tuple[float, float, int]],
+    box: Box,
+) -> None:
+    """Group ``b`` against group ``a``: the difference of their means with Welch's standard
+    error; a group of one run against ``a``'s runs in prediction sds (as ``against``)."""
+    single = all(st[2] == 1 for st in b.values())
+    how = "prediction sds of its runs" if single else "Welch standard error"
+    print(f"== {b_name} minus {a_name}: difference of the means ({how})")
+    for q in quantities(box):
+        if q not in a or q not in b:
+            continue
+        (ma, sa, na), (mb, sb, nb) = a[q], b[q]
+        if nb == 1 and na > 1:
+            se, unit = sa * math.sqrt(1 + 1 / na), "prediction sds"
+        else:
+            se = math.sqrt(sa**2 / na + sb**2 / nb) if na > 1 and nb > 1 else math.nan
+            unit = "standard errors"
+        if se > 0:
+            print(f"   {q}: {mb - ma:+.3f} ({(mb - ma) / se:+.1f} {unit})")
+        else:  # one run in each group, or none of the runs differ
+            print(f"   {q}: {mb - ma:+.3f} (no spread between runs to set it against)")
 
 
 def against(run: Run, stats: tuple[float, float, int], q: str) -> str:

@@ -582,8 +582,16 @@ def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp
     _realization(tmp_path, "clusters-2l", 0.5, kappa=4.0)
     # a run whose corrections have no interval (too few independent snapshots): NaN bounds
     _realization(tmp_path / "realizations", "clusters-2l-seed4", 0.5, math.nan, kappa=2.5)
+    # a control group of one run is set against the seeds' spread in prediction sds
+    _realization(tmp_path / "realizations", "clusters-2l-dampingonly-seed6", 0.5, kappa=3.5)
     out = _run("bench/realizations.py", "--figures", str(tmp_path)).splitlines()
     assert "== seeds 2-6 (clusters-2l): 3 realization(s), seeds 2, 3, 4" in out
+    at = out.index(
+        "== damping only minus seeds 2-6: difference of the means (prediction sds of its runs)"
+    )
+    # (3.5 - 2.5) / (0.5 sqrt(4 / 3)) = 1.7
+    assert "   kappa eulerian: +1.000 (+1.7 prediction sds)" in out[at:]
+    assert not any(x.startswith("== isotropy only") for x in out)  # no run: no group
     # (4 - 2.5) / (0.5 sqrt(4 / 3)) = 2.6 prediction sds
     assert "   kappa eulerian: 4.000 (+2.6)" in out
     assert "   kappa lagrangian divided: 5.000 (+2.6)" in out

@@ -225,6 +225,7 @@ def test_a_stall_with_over_packed_parcels_says_so(tmp_path):
     text = str(caught.value)
     assert "last Courant number mean 0.16, max 0.51; densest cell's solid fraction 0.814." in text
     assert "above random close packing (0.64) holds over-packed parcels" in text
+    assert "without its isotropy model, solver.mppic.isotropy" in text
     assert "shorten solver.cfl" not in text
 
 

@@ -407,13 +407,14 @@ def _stream(
 
 def _stall_advice(courant_max: float, packed: float | None) -> str:
     """What a stall's last printed state points to: parcels packed beyond random close
-    packing (MPPICFoam without its collision surrogates, in the `clusters` boxes), or a step
-    too long for the flow (a Courant number near 1)."""
+    packing (MPPICFoam without its stochastic isotropy, with or without the damping, in the
+    `clusters` boxes), or a step too long for the flow (a Courant number near 1)."""
     if packed is not None and packed > CLOSE_PACKING:
         return (
             f"A cell above random close packing ({CLOSE_PACKING:g}) holds over-packed "
             "parcels: the particle-phase models did not keep them apart (MP-PIC without its "
-            "damping and isotropy models, or a weak packing stress: solver.mppic)"
+            "isotropy model, solver.mppic.isotropy, or with a weak packing stress: "
+            "solver.mppic)"
         )
     from . import checks
 
