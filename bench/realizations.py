@@ -62,6 +62,7 @@ from scipy.stats import chi2 as stats_chi2
 ROOT = Path(__file__).resolve().parents[1]
 CASE = "d50_phi0.100"
 METHODS = ("eulerian", "lagrangian")
+SLIP = "slip / Wen & Yu"
 
 
 @dataclass(frozen=True)
@@ -141,7 +142,7 @@ class Run:
 
 
 def quantities(box: Box) -> list[str]:
-    het = ["std/Poisson 3 cells", "std/Poisson 5 cells", "structure across", "slip / Wen & Yu"]
+    het = ["std/Poisson 3 cells", "std/Poisson 5 cells", "structure across", SLIP]
     corr = [f"{m} {w:g} d_p" for m in METHODS for w in box.widths]
     kappa = [f"kappa {m}{d}" for d in ("", " divided") for m in METHODS] if box.kappa else []
     return [*het, "drag / weight", *corr, *kappa]
@@ -156,7 +157,7 @@ def read_run(check_file: Path, table_file: Path, scene: str, seed: int, box: Box
             np.mean([f["ratio"] for h in het for f in h["filtered"] if f["width"] == w])
         )
     run.values["structure across"] = float(np.mean([h["structure_lateral_cells"] for h in het]))
-    run.values["slip / Wen & Yu"] = float(np.mean([h["slip_over_wen_yu"] for h in het]))
+    run.values[SLIP] = float(np.mean([h["slip_over_wen_yu"] for h in het]))
     run.values["drag / weight"] = float(np.mean(check["drag_over_weight"]))
     corr = pd.read_csv(table_file)
     corr["filter_dp"] = corr.filter_dp.round(6)  # 3 x 3.0000000000000004 d_p is 9 d_p
@@ -369,6 +370,8 @@ def describe_group(
                 + (f" ({n - len(known)} run(s) without one)" if len(known) < n else "")
             )
         print(line)
+    if (line := slip_correlations(runs, box)) is not None:
+        print(line)
     walls = {  # every chunk's solver job, summed
         r.label: float(pd.read_csv(f, sep="\t")["s"].sum())
         for r in runs
@@ -380,6 +383,27 @@ def describe_group(
             + ", ".join(f"seed {k} {v:.0f} s" for k, v in walls.items())
         )
     return stats
+
+
+def slip_correlations(runs: list[Run], box: Box) -> str | None:
+    """Across a group's runs (three or more), the Pearson correlation of each correction and
+    kappa with the run's domain-mean slip: whether the runs differ as their drag reduction
+    does. None where the group has fewer runs or its slip does not vary."""
+    if len(runs) < 3:
+        return None
+    slip = np.array([r.values[SLIP] for r in runs])
+    if np.ptp(slip) == 0:
+        return None
+    parts = []
+    for q in quantities(box):
+        if not q.startswith((*METHODS, "kappa")) or q.endswith("divided"):
+            continue
+        if any(q not in r.values for r in runs):
+            continue
+        vals = np.array([r.values[q] for r in runs])
+        r_q = float(np.corrcoef(slip, vals)[0, 1]) if np.ptp(vals) > 0 else math.nan
+        parts.append(f"{q} {r_q:+.2f}")
+    return f"   correlation with the slip across the {len(runs)} runs: " + ", ".join(parts)
 
 
 def _curve(ax, table: Path, method: str, **style) -> None:

@@ -497,13 +497,14 @@ def _realization(
     half: float = 0.05,
     kappa: float | None = None,
     reliable: bool = True,
+    slip: float = 1.0,
 ) -> None:
     """A committed run's case check and correction table as bench/realizations.py reads them:
     every quantity 1 but the Eulerian correction at 9 d_p, ``eulerian_9`` +- ``half``."""
     import json
 
     het = [{"filtered": [{"width": w, "ratio": 1.0} for w in (3, 5, 7)],
-            "structure_lateral_cells": 1.0, "slip_over_wen_yu": 1.0}] * 2  # fmt: skip
+            "structure_lateral_cells": 1.0, "slip_over_wen_yu": slip}] * 2  # fmt: skip
     (figures / f"{scene}_d50_phi0.100.json").write_text(
         json.dumps({"heterogeneity": het, "drag_over_weight": [1.0, 1.0]})
     )
@@ -577,15 +578,22 @@ def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp
     assert "== clusters-2l: no committed run" in out
     # a box with a kappa reads it (form B, not baseline-divided) with its interval; the
     # 2 L box's own run is set beside its seeds, not among them
-    _realization(tmp_path / "realizations", "clusters-2l-seed2", 0.5, kappa=2.0)
-    _realization(tmp_path / "realizations", "clusters-2l-seed3", 0.5, kappa=3.0)
+    _realization(tmp_path / "realizations", "clusters-2l-seed2", 0.5, kappa=2.0, slip=2.0)
+    _realization(tmp_path / "realizations", "clusters-2l-seed3", 0.5, kappa=3.0, slip=3.0)
     _realization(tmp_path, "clusters-2l", 0.5, kappa=4.0)
     # a run whose corrections have no interval (too few independent snapshots): NaN bounds
-    _realization(tmp_path / "realizations", "clusters-2l-seed4", 0.5, math.nan, kappa=2.5)
+    _realization(tmp_path / "realizations", "clusters-2l-seed4", 0.5, math.nan, kappa=2.5, slip=2.4)
     # a control group of one run is set against the seeds' spread in prediction sds
     _realization(tmp_path / "realizations", "clusters-2l-dampingonly-seed6", 0.5, kappa=3.5)
     out = _run("bench/realizations.py", "--figures", str(tmp_path)).splitlines()
     assert "== seeds 2-6 (clusters-2l): 3 realization(s), seeds 2, 3, 4" in out
+    # kappa follows the slip across the runs (r 0.99: 2, 3, 2.5 against 2, 3, 2.4); the
+    # corrections, the same in every run, have no correlation; the 1 L box's slip is the
+    # same in every run: no line there
+    line = next(x for x in out if x.startswith("   correlation with the slip across the 3 runs"))
+    assert "eulerian 9 d_p +nan" in line
+    assert "kappa eulerian +0.99, kappa lagrangian +0.99" in line
+    assert sum(x.startswith("   correlation with the slip") for x in out) == 1
     at = out.index(
         "== damping only minus seeds 2-6: difference of the means (prediction sds of its runs)"
     )

@@ -209,3 +209,35 @@ def test_settings_added_later_are_left_out_only_at_their_schema_default():
     for key, value in added.items():
         assert key in solver, f"ADDED_LATER names {key!r}, not a solver setting"
         assert solver[key].get("default") == value, (key, value, solver[key].get("default"))
+
+
+OVERLAYS = sorted(
+    p.relative_to(config.ROOT).as_posix()
+    for pattern in ("bench/*.yaml", "bench/realizations/*.yaml")
+    for p in config.ROOT.glob(pattern)
+)
+
+
+def _overlaid(text: str, overlay: dict) -> dict:
+    """The scene an overlay's own usage line names (``--configfile config/scenes/X.yaml``)
+    with the overlay merged over it."""
+    import re
+
+    m = re.search(r"--configfile config/scenes/(\S+)\.yaml", text)
+    assert m, "the overlay's comment names no scene to use it with"
+    return config.merge(config.load(m.group(1)), overlay)
+
+
+@pytest.mark.parametrize("overlay", OVERLAYS)
+def test_every_bench_overlay_validates_over_the_scene_it_names(overlay):
+    path = config.ROOT / overlay
+    cfg = config.validate(_overlaid(path.read_text(), config.load_yaml(path)))
+    assert cfg["scene"]
+
+
+def test_a_misspelt_overlay_value_is_refused():
+    path = config.ROOT / "bench" / "mppic-isotropy-only.yaml"
+    bad = config.load_yaml(path)
+    bad["solver"]["mppic"]["damping"] = "nne"
+    with pytest.raises(config.ConfigError, match="damping"):
+        config.validate(_overlaid(path.read_text(), bad))
