@@ -58,6 +58,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 from scipy.stats import chi2 as stats_chi2
+from scipy.stats import t as stats_t
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = "d50_phi0.100"
@@ -403,7 +404,14 @@ def slip_correlations(runs: list[Run], box: Box) -> str | None:
         vals = np.array([r.values[q] for r in runs])
         r_q = float(np.corrcoef(slip, vals)[0, 1]) if np.ptp(vals) > 0 else math.nan
         parts.append(f"{q} {r_q:+.2f}")
-    return f"   correlation with the slip across the {len(runs)} runs: " + ", ".join(parts)
+    # |r| above which a correlation is significant at 5 % (two-sided) for these many runs
+    t = float(stats_t.ppf(0.975, len(runs) - 2))
+    r_crit = t / math.sqrt(t**2 + len(runs) - 2)
+    return (
+        f"   correlation with the slip across the {len(runs)} runs: "
+        + ", ".join(parts)
+        + f" (|r| above {r_crit:.3f} is significant at 5 %)"
+    )
 
 
 def _curve(ax, table: Path, method: str, **style) -> None:
@@ -520,10 +528,11 @@ def compare_groups(
         else:
             se = math.sqrt(sa**2 / na + sb**2 / nb) if na > 1 and nb > 1 else math.nan
             unit = "standard errors"
+        rel = f", {100 * (mb - ma) / ma:+.1f} % of {a_name}'s mean" if ma else ""
         if se > 0:
-            print(f"   {q}: {mb - ma:+.3f} ({(mb - ma) / se:+.1f} {unit})")
+            print(f"   {q}: {mb - ma:+.3f} ({(mb - ma) / se:+.1f} {unit}){rel}")
         else:  # one run in each group, or none of the runs differ
-            print(f"   {q}: {mb - ma:+.3f} (no spread between runs to set it against)")
+            print(f"   {q}: {mb - ma:+.3f} (no spread between runs to set it against){rel}")
 
 
 def against(run: Run, stats: tuple[float, float, int], q: str) -> str:

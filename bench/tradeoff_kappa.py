@@ -213,20 +213,19 @@ def solver_line(r: dict, whole: bool = True) -> str:
         f"{r['steps']} fluid steps in {r['starts']} solver starts (per-step record)"
     )
     m = r.get("model")
-    if m and not whole:
-        model_s = float(m["core_hours"]) * 3600.0 / int(m["tasks"])
+    if not m:
+        return text
+    model_s = float(m["core_hours"]) * 3600.0 / int(m["tasks"])
+    if not whole:
         return text + (
             f" until it stopped; the cost model's whole run without its {m['safety']:g} safety "
             f"factor: {model_s:.0f} s in {m['cfd_steps']} steps (no ratio: the run did not end)"
         )
-    if m:
-        model_s = float(m["core_hours"]) * 3600.0 / int(m["tasks"])
-        text += (
-            f"; cost model without its {m['safety']:g} safety factor {model_s:.0f} s in "
-            f"{m['cfd_steps']} steps: measured/model {r['wall_s'] / model_s:.2f} "
-            f"(steps {r['steps'] / float(m['cfd_steps']):.2f})"
-        )
-    return text
+    return text + (
+        f"; cost model without its {m['safety']:g} safety factor {model_s:.0f} s in "
+        f"{m['cfd_steps']} steps: measured/model {r['wall_s'] / model_s:.2f} "
+        f"(steps {r['steps'] / float(m['cfd_steps']):.2f})"
+    )
 
 
 def main(argv: list[str] | None = None) -> int:

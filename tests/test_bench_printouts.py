@@ -571,8 +571,12 @@ def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp
         "sd / (half-width / 1.96) 4.15 (95 %: 2.16-26.07); 0 of 3 intervals hold the others' mean"
     )
     # Welch: 0.65 - 0.48 over sqrt(0.0112 / 3 + 0.005 / 2) = 0.0790
-    assert "   eulerian 9 d_p: +0.170 (+2.2 standard errors)" in out
-    assert "   drag / weight: +0.000 (no spread between runs to set it against)" in out
+    # and its share of the scene's mean: 0.17 / 0.48
+    assert "   eulerian 9 d_p: +0.170 (+2.2 standard errors), +35.4 % of scene's mean" in out
+    assert (
+        "   drag / weight: +0.000 (no spread between runs to set it against), +0.0 % of "
+        "scene's mean" in out
+    )
     # psolid1 against the scene: (0.8 - 0.48) / (0.106 sqrt(4 / 3)) = 2.6 prediction sds
     assert "   eulerian 9 d_p: 0.800 (+2.6)" in out
     assert "== clusters-2l: no committed run" in out
@@ -592,13 +596,18 @@ def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp
     # same in every run: no line there
     line = next(x for x in out if x.startswith("   correlation with the slip across the 3 runs"))
     assert "eulerian 9 d_p +nan" in line
-    assert "kappa eulerian +0.99, kappa lagrangian +0.99" in line
+    # the critical |r| for three runs: t(0.975, 1) = 12.706, r = t / sqrt(t^2 + 1)
+    assert line.endswith(
+        "kappa eulerian +0.99, kappa lagrangian +0.99 (|r| above 0.997 is significant at 5 %)"
+    )
     assert sum(x.startswith("   correlation with the slip") for x in out) == 1
     at = out.index(
         "== damping only minus seeds 2-6: difference of the means (prediction sds of its runs)"
     )
     # (3.5 - 2.5) / (0.5 sqrt(4 / 3)) = 1.7
-    assert "   kappa eulerian: +1.000 (+1.7 prediction sds)" in out[at:]
+    assert (
+        "   kappa eulerian: +1.000 (+1.7 prediction sds), +40.0 % of seeds 2-6's mean" in out[at:]
+    )
     assert not any(x.startswith("== isotropy only") for x in out)  # no run: no group
     # (4 - 2.5) / (0.5 sqrt(4 / 3)) = 2.6 prediction sds
     assert "   kappa eulerian: 4.000 (+2.6)" in out
@@ -703,7 +712,8 @@ def test_realizations_sets_a_tradeoff_variant_of_each_seed_beside_the_seeds(tmp_
         "== surrogates off minus seeds 2-6: difference of the means (Welch standard error)"
     )
     diffs = out[head + 1 :]
-    assert "   eulerian 9 d_p: -0.100 (-14.1 standard errors)" in diffs
+    # -0.1 / 0.465 of the seeds' mean
+    assert "   eulerian 9 d_p: -0.100 (-14.1 standard errors), -21.5 % of seeds 2-6's mean" in diffs
     assert not any(x.startswith("   kappa eulerian divided") for x in diffs)
 
 
