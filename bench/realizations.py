@@ -140,6 +140,9 @@ class Run:
     values: dict[str, float] = field(default_factory=dict)
     intervals: dict[str, tuple[float, float]] = field(default_factory=dict)
     reliable: dict[str, bool] = field(default_factory=dict)
+    # the case check's verdict on the slip over the snapshots: steady?, its relative drift
+    steady: bool = False
+    drift: float = math.nan
 
 
 def quantities(box: Box) -> list[str]:
@@ -152,7 +155,7 @@ def quantities(box: Box) -> list[str]:
 def read_run(check_file: Path, table_file: Path, scene: str, seed: int, box: Box) -> Run:
     check = json.loads(check_file.read_text())
     het = check["heterogeneity"]
-    run = Run(scene, seed)
+    run = Run(scene, seed, steady=bool(check["steady"]), drift=float(check["drift"]))
     for w in (3, 5):
         run.values[f"std/Poisson {w} cells"] = float(
             np.mean([f["ratio"] for h in het for f in h["filtered"] if f["width"] == w])
@@ -373,6 +376,7 @@ def describe_group(
         print(line)
     if (line := slip_correlations(runs, box)) is not None:
         print(line)
+    print(steadiness(runs))
     walls = {  # every chunk's solver job, summed
         r.label: float(pd.read_csv(f, sep="\t")["s"].sum())
         for r in runs
@@ -384,6 +388,19 @@ def describe_group(
             + ", ".join(f"seed {k} {v:.0f} s" for k, v in walls.items())
         )
     return stats
+
+
+def steadiness(runs: list[Run]) -> str:
+    """The case check's verdict on each run's slip over its snapshots (its drift: the larger
+    of the linear trend over the window and the difference of its halves, as a share of the
+    mean; steady below the check's 5 %): runs still drifting are not yet realizations of one
+    saturated state, and their spread is partly their distance from it."""
+    n_steady = sum(r.steady for r in runs)
+    drifts = "; ".join(f"{100 * r.drift:.1f} %" for r in runs)
+    return (
+        f"   case check: steady over the snapshots in {n_steady} of {len(runs)} runs "
+        f"(slip drift {drifts}; steady below 5 %)"
+    )
 
 
 def slip_correlations(runs: list[Run], box: Box) -> str | None:

@@ -105,6 +105,7 @@ def _run(*args: str) -> str:
         ("psolid_controls.py", [], "psolid_controls.txt"),
         ("realizations.py", [], "realizations.txt"),
         ("method_split.py", [], "method_split.txt"),
+        ("window_drift.py", [], "window_drift.txt"),
         # the clusters rerun of 2026-12-24: its summary, its cost against the model, the machine
         (
             "clusters_summary.py",
@@ -498,15 +499,24 @@ def _realization(
     kappa: float | None = None,
     reliable: bool = True,
     slip: float = 1.0,
+    drift: float = 0.01,
 ) -> None:
     """A committed run's case check and correction table as bench/realizations.py reads them:
-    every quantity 1 but the Eulerian correction at 9 d_p, ``eulerian_9`` +- ``half``."""
+    every quantity 1 but the Eulerian correction at 9 d_p, ``eulerian_9`` +- ``half``; the
+    check's slip drift ``drift`` (steady below 5 %)."""
     import json
 
     het = [{"filtered": [{"width": w, "ratio": 1.0} for w in (3, 5, 7)],
             "structure_lateral_cells": 1.0, "slip_over_wen_yu": slip}] * 2  # fmt: skip
     (figures / f"{scene}_d50_phi0.100.json").write_text(
-        json.dumps({"heterogeneity": het, "drag_over_weight": [1.0, 1.0]})
+        json.dumps(
+            {
+                "heterogeneity": het,
+                "drag_over_weight": [1.0, 1.0],
+                "steady": drift < 0.05,
+                "drift": drift,
+            }
+        )  # fmt: skip
     )
     rows = [
         dict(
@@ -583,7 +593,9 @@ def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp
     # a box with a kappa reads it (form B, not baseline-divided) with its interval; the
     # 2 L box's own run is set beside its seeds, not among them
     _realization(tmp_path / "realizations", "clusters-2l-seed2", 0.5, kappa=2.0, slip=2.0)
-    _realization(tmp_path / "realizations", "clusters-2l-seed3", 0.5, kappa=3.0, slip=3.0)
+    _realization(
+        tmp_path / "realizations", "clusters-2l-seed3", 0.5, kappa=3.0, slip=3.0, drift=0.191
+    )
     _realization(tmp_path, "clusters-2l", 0.5, kappa=4.0)
     # a run whose corrections have no interval (too few independent snapshots): NaN bounds
     _realization(tmp_path / "realizations", "clusters-2l-seed4", 0.5, math.nan, kappa=2.5, slip=2.4)
@@ -601,6 +613,11 @@ def test_realizations_sets_the_spread_between_runs_against_one_runs_interval(tmp
         "kappa eulerian +0.99, kappa lagrangian +0.99 (|r| above 0.997 is significant at 5 %)"
     )
     assert sum(x.startswith("   correlation with the slip") for x in out) == 1
+    # the case check's verdict on each run's slip: the drifting run is counted and shown
+    assert (
+        "   case check: steady over the snapshots in 2 of 3 runs (slip drift 1.0 %; 19.1 %; "
+        "1.0 %; steady below 5 %)" in out
+    )
     at = out.index(
         "== damping only minus seeds 2-6: difference of the means (prediction sds of its runs)"
     )
@@ -779,3 +796,68 @@ def test_method_split_takes_apart_the_engines_own_eulerian_and_lagrangian_bins(t
     assert compared >= 10  # both methods, both widths, the bins both hold
     for _, g in sums.groupby("width"):
         assert g.n_own.sum() == pytest.approx(g.n_box.sum(), rel=1e-12)
+
+
+def test_window_drift_tests_each_window_and_sets_the_runs_side_by_side(tmp_path):
+    """Two long runs of two windows each: the first drifts (the slip rises 2.60 -> 3.06
+    over its ten snapshots), the second is flat; the first window is checked against the
+    realization it extends, and the runs are set side by side window by window."""
+    import json
+
+    from coarsedrag import config
+
+    tau_p = config.cases(config.load(ROOT / "config" / "scenes" / "clusters-2l.yaml"))[0].tau_p
+    windows, real = tmp_path / "windows", tmp_path / "realizations"
+    windows.mkdir()
+    real.mkdir()
+    slips = [*np.linspace(2.60, 3.06, 10), *[3.0] * 10]
+    het = [
+        {"time": (21 + k) * tau_p, "filtered": [{"width": w, "ratio": 2.0} for w in (3, 5, 7)],
+         "structure_lateral_cells": 1.5, "slip_over_wen_yu": float(v)}
+        for k, v in enumerate(slips)
+    ]  # fmt: skip
+    for seed, kappas, whole, shift in ((3, (3.0, 3.2), 3.05, 0.0), (5, (2.8, 2.8), 2.8, 0.01)):
+        run = f"clusters-2l-long-seed{seed}"
+        (windows / f"{run}_d50_phi0.100.json").write_text(json.dumps({"heterogeneity": het}))
+        for k, kap in enumerate(kappas, 1):
+            _realization(windows, f"{run}_w{k}", 0.45, kappa=kap)
+        _realization(windows, f"{run}_all", 0.45, half=0.02, kappa=whole)  # the whole run
+        # the committed realization: the first window's numbers, seed 5's off by 0.01
+        _realization(real, f"clusters-2l-seed{seed}", 0.45 + shift, kappa=kappas[0])
+    out = _run("bench/window_drift.py", "--figures", str(tmp_path)).splitlines()
+    # slope 0.0511 per snapshot over nine steps, 0.46 of the mean 2.83: 16.3 %
+    assert (
+        "   window 1 (t = 21.0-30.0 tau_p): slip / Wen & Yu 2.83 (not steady, drift 16.3 %), "
+        "std/Poisson 5 cells 2.00, structure across 1.50 cells" in out
+    )
+    assert (
+        "   window 2 (t = 31.0-40.0 tau_p): slip / Wen & Yu 3.00 (steady, drift 0.0 %), "
+        "std/Poisson 5 cells 2.00, structure across 1.50 cells" in out
+    )
+    assert "      eulerian 9 d_p: 0.450 [0.400, 0.500]" in out
+    assert "      kappa eulerian: 3.000 [2.900, 3.100]" in out
+    assert (
+        "   window 1 against the committed clusters-2l-seed3 (the same 10 snapshots): "
+        "10 values, largest difference 0.0e+00" in out
+    )
+    assert any(x.endswith("10 values, largest difference 1.0e-02") for x in out)
+    # the whole run: twenty snapshots, its slip's trend over all of them
+    assert any(
+        x.startswith("   all 20 snapshots (the workflow's analysis) (t = 21.0-40.0") for x in out
+    )
+    # seed 3's windows: 3.0 and 3.2, sd 0.141 against half-widths 0.1 (sd 0.051): 2.77; the
+    # whole run's 3.05 +- 0.1 holds the first only
+    assert (
+        "      kappa eulerian: windows' sd 0.141, their rms 95 % half-width 0.100 (ratio 2.77); "
+        "the whole run's interval (half-width 0.100) holds 1 of 2" in out
+    )
+    assert "== clusters-2l-long-seed2: not committed" in out
+    # the runs window by window: between the runs 0.141 (3.0, 2.8) and 0.283 (3.2, 2.8); one
+    # run's windows about its mean: +-0.1 and 0, pooled over two degrees of freedom 0.100
+    assert (
+        "   kappa eulerian: seed3 3.000 3.200; seed5 2.800 2.800 | sd between runs per window "
+        "0.141, 0.283; sd between one run's windows (pooled) 0.100" in out
+    )
+    # the whole runs, 3.05 and 2.8: sd 0.177 against half-widths 0.1 (sd 0.051), 3.46
+    line = next(x for x in out if x.startswith("   kappa eulerian: 3.050 2.800 | "))
+    assert "sd between runs 0.177, rms 95 % half-width 0.100, ratio 3.46 (95 %: 1.55-110.56)" in line

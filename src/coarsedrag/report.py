@@ -121,6 +121,7 @@ def write_html(
         )
         parts.append(base_table.to_html(index=False, float_format=lambda v: f"{v:.4g}"))
     parts.append("<h2>kappa of 1 - kappa h(phi)</h2>")
+    parts += _unsteady_note(checks)
     kap = tables.get("kappa")
     if kap is not None and len(kap):
         parts.append(kap.to_html(index=False, float_format=lambda v: f"{v:.4g}"))
@@ -193,6 +194,28 @@ def write_html(
     with output(out) as tmp:
         tmp.write_text("\n".join(parts))
     return out
+
+
+def _unsteady_note(checks: Sequence[Path]) -> list[str]:
+    """A warning above the kappa table naming every case whose check found its slip still
+    drifting over the snapshots: the intervals come from the correlation the window itself
+    shows, and a fluctuation slower than the window is not in them."""
+    drifting = []
+    for path in checks:
+        info = json.loads(Path(path).read_text())
+        if not info.get("steady", True):
+            drifting.append(f"{info['case']} ({100 * float(info['drift']):.1f} %)")
+    if not drifting:
+        return []
+    return [
+        "<p><b>Warning:</b> the slip of "
+        + html.escape(", ".join(drifting))
+        + " still drifts over the snapshots (the per-case check below). The intervals are "
+        "statistical over this snapshot window only: a fluctuation slower than the window "
+        "is not in them, and a run of the same scene from another packing, or a later "
+        "window of this run, may differ by more (lengthen schedule.warmup_tau or "
+        "schedule.snapshots until the check finds the run steady).</p>"
+    ]
 
 
 def _beyond_section(path: Path, summary: Mapping[str, Any]) -> list[str]:
