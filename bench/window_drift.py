@@ -278,11 +278,12 @@ def across(runs: dict[str, tuple[list[dict[str, object]], dict[str, object]]]) -
     first = next(iter(runs.values()))[0][0]["values"]
     assert isinstance(first, dict)
     keys = [
-        "slip",
+        *HET,
         *(q for q in sorted(first, key=_order) if q.startswith("kappa") or "9 d_p" in q),
     ]
     for q in keys:
         table = np.array([[_value(w, q) for w in wins[:n_win]] for wins, _ in runs.values()])
+        means = ", ".join(f"{v:.3f}" for v in np.nanmean(table, axis=0))
         rows = "; ".join(
             f"{run.rsplit('-', 1)[-1]} " + " ".join(f"{v:.3f}" for v in row)
             for run, row in zip(runs, table, strict=True)
@@ -292,7 +293,7 @@ def across(runs: dict[str, tuple[list[dict[str, object]], dict[str, object]]]) -
         dof = np.sum(np.isfinite(table), axis=1) - 1
         within = math.sqrt(float(np.nansum(resid**2)) / float(dof.sum()))
         print(
-            f"   {q}: {rows} | sd between runs per window "
+            f"   {q}: {rows} | mean per window {means}; sd between runs per window "
             + ", ".join(f"{v:.3f}" for v in between_runs)
             + f"; sd between one run's windows (pooled) {within:.3f}"
         )
@@ -332,9 +333,13 @@ def whole_runs(runs: dict[str, tuple[list[dict[str, object]], dict[str, object]]
         print(line)
 
 
+# a window's heterogeneity, by the name the printout gives it
+HET = {"slip": "slip", "std/Poisson 5 cells": "std5", "structure across": "structure"}
+
+
 def _value(w: dict[str, object], q: str) -> float:
-    if q == "slip":
-        return float(w["slip"])  # type: ignore[arg-type]
+    if q in HET:
+        return float(w[HET[q]])  # type: ignore[arg-type]
     values = w["values"]
     assert isinstance(values, dict)
     return float(values[q][0]) if q in values else math.nan
@@ -390,7 +395,8 @@ def plot(
     bx.set_ylabel("kappa (form B, raw)")
     bx.set_title("kappa of each 10-snapshot window, 95 % intervals")
     bx.grid(alpha=0.3)
-    bx.legend(fontsize=8)
+    bx.set_ylim(bottom=min(bx.get_ylim()[0], 2.5) - 0.3)  # room for the legend below
+    bx.legend(fontsize=7, ncol=3, loc="lower center")
     fig.tight_layout()
     fig.savefig(out, dpi=120)
     plt.close(fig)

@@ -855,9 +855,12 @@ def test_window_drift_tests_each_window_and_sets_the_runs_side_by_side(tmp_path)
     # the runs window by window: between the runs 0.141 (3.0, 2.8) and 0.283 (3.2, 2.8); one
     # run's windows about its mean: +-0.1 and 0, pooled over two degrees of freedom 0.100
     assert (
-        "   kappa eulerian: seed3 3.000 3.200; seed5 2.800 2.800 | sd between runs per window "
+        "   kappa eulerian: seed3 3.000 3.200; seed5 2.800 2.800 | mean per window 2.900, 3.000; "
+        "sd between runs per window "
         "0.141, 0.283; sd between one run's windows (pooled) 0.100" in out
     )
     # the whole runs, 3.05 and 2.8: sd 0.177 against half-widths 0.1 (sd 0.051), 3.46
     line = next(x for x in out if x.startswith("   kappa eulerian: 3.050 2.800 | "))
-    assert "sd between runs 0.177, rms 95 % half-width 0.100, ratio 3.46 (95 %: 1.55-110.56)" in line
+    assert (
+        "sd between runs 0.177, rms 95 % half-width 0.100, ratio 3.46 (95 %: 1.55-110.56)" in line
+    )
