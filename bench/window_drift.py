@@ -2,7 +2,7 @@
 run's domain-mean slip, and with it its corrections and kappa, still drift after the
 scene's warm-up, and do runs from different packings meet once it stops?
 
-The runs: `clusters-2l` seeds 2-6 (slips 2.45-3.01 x Wen & Yu's over 20-30 tau_p; the case
+The runs: `clusters-2l` seeds 2-6 (slips 2.45-3.01 x Wen & Yu's over 21-30 tau_p; the case
 check found none of the five steady) run on from their 30 tau_p write to 50 tau_p
 (bench/realizations/2l-long-seed*.yaml: 30 snapshots 1 tau_p apart, the workflow's resume
 of the same run directory).
@@ -24,10 +24,11 @@ structure length across gravity, the Eulerian and Lagrangian corrections in the 
 holding <phi> = 0.1 at 9, 15, 21 d_p and kappa (raw and baseline-divided), with their 95 %
 intervals; the whole run as the workflow analyses it (all its snapshots) and, between the
 windows, their sd against their own intervals. Then the runs window by window: the slip,
-kappa and the 9 d_p corrections in each, the sd between the runs in each window beside the
-sd between one run's windows (pooled): equal where runs differ only as a run differs from
-itself later (a fluctuation slower than a window), the former larger where runs settle in
-distinct states. The first window is the run that was committed as a
+the 5-cell heterogeneity, the structure size, kappa and the 9 d_p corrections in each, the
+sd between the runs in each window beside the sd between one run's windows (pooled): equal
+where runs differ only as a run differs from itself later (a fluctuation slower than a
+window but faster than the whole run), the former larger where runs settle in distinct
+states. The first window is the run that was committed as a
 realization (bench/figures/realizations/clusters-2l-seed*): the printout checks it is
 reproduced.
 """
