@@ -457,3 +457,19 @@ def test_sorted_restarts_read_every_parcel_in_cell_order(tmp_path):
                    for t in (written[0], written[-1]))  # fmt: skip
     assert first.ids.size == case.n_particles
     assert np.array_equal(np.sort(first.ids), np.sort(last.ids))
+
+
+def test_a_resumed_run_reports_the_largest_courant_number_of_every_leg(tmp_path):
+    """The run's summary (and so the case check's Courant warning) takes every leg's
+    per-step record, not only this invocation's: an extended run met 1.13 in its first
+    legs, run in an earlier invocation, and 0.95 after its resume."""
+    steps = tmp_path / "postProcessing" / runner.STEPS
+    head = "# Time  ExecutionTime [CPU-s]  ClockTime [s]  collision sub-cycles  Courant max\n"
+    (steps / "0").mkdir(parents=True)
+    (steps / "0" / "steps.dat").write_text(head + "0.1 0.5 0 1 0.3\n0.2 0.9 1 1 1.13\n")
+    (steps / "0.347").mkdir()
+    # a step that printed no Courant number (nan), and a line cut short by a kill
+    (steps / "0.347" / "steps.dat").write_text(head + "0.35 1.0 1 1 0.9\n0.36 1.2 2 1 nan\n0.37 1")
+    assert runner.run_courant_max(tmp_path, [0.95]) == pytest.approx(1.13)
+    assert runner.run_courant_max(tmp_path / "elsewhere", [0.95]) == pytest.approx(0.95)
+    assert runner.run_courant_max(tmp_path / "elsewhere") is None

@@ -5,6 +5,7 @@ from __future__ import annotations
 import base64
 import html
 import json
+import math
 import platform
 from collections.abc import Mapping, Sequence
 from datetime import UTC, datetime
@@ -204,17 +205,21 @@ def _unsteady_note(checks: Sequence[Path]) -> list[str]:
     for path in checks:
         info = json.loads(Path(path).read_text())
         if not info.get("steady", True):
-            drifting.append(f"{info['case']} ({100 * float(info['drift']):.1f} %)")
+            drift = float(info.get("drift", math.nan))
+            how = f"{100 * drift:.1f} %" if math.isfinite(drift) else "too few snapshots to tell"
+            drifting.append(f"{info['case']} ({how})")
     if not drifting:
         return []
     return [
         "<p><b>Warning:</b> the slip of "
         + html.escape(", ".join(drifting))
-        + " still drifts over the snapshots (the per-case check below). The intervals are "
-        "statistical over this snapshot window only: a fluctuation slower than the window "
-        "is not in them, and a run of the same scene from another packing, or a later "
-        "window of this run, may differ by more (lengthen schedule.warmup_tau or "
-        "schedule.snapshots until the check finds the run steady).</p>"
+        + " is not steady over the snapshots (the per-case check below). The intervals are "
+        "statistical over this snapshot window only: a fluctuation about as slow as the "
+        "window or slower is not in them, and a run of the same scene from another packing, "
+        "or a later window of this run, may differ by more. A longer warm-up "
+        "(schedule.warmup_tau) helps where the slip is still rising from the start; a "
+        "longer snapshot window (schedule.snapshots) where it fluctuates slowly, or several "
+        "runs from other packings (solver.seed).</p>"
     ]
 
 

@@ -286,6 +286,26 @@ def _steps_file(rundir: Path, start: float) -> Path:
     return d / "steps.dat"
 
 
+def run_courant_max(rundir: Path, seen: Sequence[float] = ()) -> float | None:
+    """The largest Courant number the solver printed over the whole run: this invocation's
+    (``seen``) and every leg's per-step record (``postProcessing/coarsedrag.steps``), so that
+    a run resumed, extended or rerun in chunks still reports what its earlier legs met
+    (None: none printed)."""
+    values = [float(c) for c in seen]
+    for f in sorted((rundir / "postProcessing" / STEPS).glob("*/steps.dat")):
+        for line in f.read_text(errors="replace").splitlines():
+            fields = line.split()
+            if len(fields) != 5 or line.startswith("#"):
+                continue  # the header, or a line cut short by a kill
+            try:
+                co = float(fields[4])
+            except ValueError:
+                continue
+            if math.isfinite(co):
+                values.append(co)
+    return max(values) if values else None
+
+
 def _stream(
     cmd: Sequence[str],
     cwd: Path,
@@ -827,5 +847,5 @@ def run_case(
         "written": written,
         "end_time": end_time,
         "complete": end_time >= full_end * (1 - 1e-12),
-        "courant_max": max(courants) if courants else None,
+        "courant_max": run_courant_max(rundir, courants),
     }
