@@ -201,9 +201,14 @@ def reproduced(run: str, figures: Path, first: dict[str, object]) -> str:
     assert isinstance(mine, dict)
     keys = sorted(set(ref) & set(mine))
     worst = max(abs(ref[k][0] - mine[k][0]) for k in keys)
+    # the interval bounds too: the same where both have one, and missing in both or neither
+    bounds = [(ref[k][i], mine[k][i]) for k in keys for i in (1, 2)]
+    same_gaps = all(np.isfinite(a) == np.isfinite(b) for a, b in bounds)
+    worst_bound = max((abs(a - b) for a, b in bounds if np.isfinite([a, b]).all()), default=0.0)
     return (
         f"   window 1 against the committed {realization} (the same 10 snapshots): "
-        f"{len(keys)} values, largest difference {worst:.1e}"
+        f"{len(keys)} values, largest difference {worst:.1e}; their interval bounds "
+        f"{worst_bound:.1e}" + ("" if same_gaps else ", and a bound missing in one only")
     )
 
 

@@ -838,9 +838,13 @@ def test_window_drift_tests_each_window_and_sets_the_runs_side_by_side(tmp_path)
     assert "      kappa eulerian: 3.000 [2.900, 3.100]" in out
     assert (
         "   window 1 against the committed clusters-2l-seed3 (the same 10 snapshots): "
-        "10 values, largest difference 0.0e+00" in out
+        "10 values, largest difference 0.0e+00; their interval bounds 0.0e+00" in out
     )
-    assert any(x.endswith("10 values, largest difference 1.0e-02") for x in out)
+    # seed 5's committed realization is off by 0.01, its interval with it
+    assert any(
+        x.endswith("10 values, largest difference 1.0e-02; their interval bounds 1.0e-02")
+        for x in out
+    )
     # the whole run: twenty snapshots, its slip's trend over all of them
     assert any(
         x.startswith("   all 20 snapshots (the workflow's analysis) (t = 21.0-40.0") for x in out
