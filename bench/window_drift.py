@@ -240,6 +240,8 @@ def _spread(wins: list[dict[str, object]], whole: dict[str, object], q: str) -> 
         line += (
             f", their rms 95 % half-width {half:.3f} (ratio {x.std(ddof=1) / (half / 1.96):.2f})"
         )
+        if halves.size < x.size:  # the sd over every window, the half-widths over fewer
+            line += f" ({x.size - halves.size} window(s) without an interval)"
     x0, lo, hi = whole["values"][q]  # type: ignore[index]
     if np.isfinite([lo, hi]).all():
         held = int(np.sum((lo <= x) & (x <= hi)))

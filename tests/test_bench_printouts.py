@@ -799,9 +799,10 @@ def test_method_split_takes_apart_the_engines_own_eulerian_and_lagrangian_bins(t
 
 
 def test_window_drift_tests_each_window_and_sets_the_runs_side_by_side(tmp_path):
-    """Two long runs of two windows each: the first drifts (the slip rises 2.60 -> 3.06
-    over its ten snapshots), the second is flat; the first window is checked against the
-    realization it extends, and the runs are set side by side window by window."""
+    """Two long runs of two windows each, with one slip series: its first window drifts
+    (the slip rises 2.60 -> 3.06 over its ten snapshots), its second is flat; the first
+    window is checked against the realization it extends, and the runs are set side by side
+    window by window."""
     import json
 
     from coarsedrag import config
@@ -822,8 +823,12 @@ def test_window_drift_tests_each_window_and_sets_the_runs_side_by_side(tmp_path)
         for k, kap in enumerate(kappas, 1):
             _realization(windows, f"{run}_w{k}", 0.45, kappa=kap)
         _realization(windows, f"{run}_all", 0.45, half=0.02, kappa=whole)  # the whole run
-        # the committed realization: the first window's numbers, seed 5's off by 0.01
-        _realization(real, f"clusters-2l-seed{seed}", 0.45 + shift, kappa=kappas[0])
+        # the committed realization: the first window's numbers; seed 5's off by 0.01 and
+        # without intervals for its corrections (its kappa's are there)
+        half = 0.05 if seed == 3 else math.nan
+        _realization(real, f"clusters-2l-seed{seed}", 0.45 + shift, half, kappa=kappas[0])
+    # seed 5's second window has no interval at 9 d_p (too few independent snapshots)
+    _realization(windows, "clusters-2l-long-seed5_w2", 0.45, math.nan, kappa=2.8)
     out = _run("bench/window_drift.py", "--figures", str(tmp_path)).splitlines()
     # slope 0.0511 per snapshot over nine steps, 0.46 of the mean 2.83: 16.3 %
     assert (
@@ -840,14 +845,26 @@ def test_window_drift_tests_each_window_and_sets_the_runs_side_by_side(tmp_path)
         "   window 1 against the committed clusters-2l-seed3 (the same 10 snapshots): "
         "10 values, largest difference 0.0e+00; their interval bounds 0.0e+00" in out
     )
-    # seed 5's committed realization is off by 0.01, its interval with it
+    # seed 5's committed realization is off by 0.01 and lacks the corrections' bounds the
+    # window has: the kappa bounds agree, the missing ones are named
     assert any(
-        x.endswith("10 values, largest difference 1.0e-02; their interval bounds 1.0e-02")
+        x.endswith(
+            "10 values, largest difference 1.0e-02; their interval bounds 0.0e+00, and a "
+            "bound missing in one only"
+        )
         for x in out
     )
-    # the whole run: twenty snapshots, its slip's trend over all of them
-    assert any(
-        x.startswith("   all 20 snapshots (the workflow's analysis) (t = 21.0-40.0") for x in out
+    # the whole run: mean 2.915, the trend over twenty snapshots 12.5 % of it (halves 5.8 %)
+    assert (
+        "   all 20 snapshots (the workflow's analysis) (t = 21.0-40.0 tau_p): slip / Wen & Yu "
+        "2.92 (not steady, drift 12.5 %), std/Poisson 5 cells 2.00, structure across 1.50 "
+        "cells" in out
+    )
+    # seed 5: the sd over both windows, the half-widths over the one with an interval
+    assert (
+        "      eulerian 9 d_p: windows' sd 0.000, their rms 95 % half-width 0.050 (ratio 0.00) "
+        "(1 window(s) without an interval); the whole run's interval (half-width 0.020) "
+        "holds 2 of 2" in out
     )
     # seed 3's windows: 3.0 and 3.2, sd 0.141 against half-widths 0.1 (sd 0.051): 2.77; the
     # whole run's 3.05 +- 0.1 holds the first only

@@ -414,6 +414,8 @@ def test_the_adjustable_step_writes_every_planned_time_exactly(tmp_path):
     assert len(steps) > 2 * round(p.snapshot_times[-1] / p.dt)  # the step was cut, often
     assert max(courant[4:]) < 0.05 * 1.3, courant
     assert done["courant_max"] == pytest.approx(max(courant))
+    # the legs' per-step records hold every printed step of both invocations
+    assert runner.run_courant_max(run) == pytest.approx(max(courant))
     snap = openfoam.read_snapshot(run, p.snapshot_times[-1])
     assert snap.n_particles == case.n_particles and np.isfinite(snap.u_g).all()
 
@@ -466,10 +468,14 @@ def test_a_resumed_run_reports_the_largest_courant_number_of_every_leg(tmp_path)
     steps = tmp_path / "postProcessing" / runner.STEPS
     head = "# Time  ExecutionTime [CPU-s]  ClockTime [s]  collision sub-cycles  Courant max\n"
     (steps / "0").mkdir(parents=True)
-    (steps / "0" / "steps.dat").write_text(head + "0.1 0.5 0 1 0.3\n0.2 0.9 1 1 1.13\n")
+    # the first step printed none (nan): it must not swallow the maximum after it
+    (steps / "0" / "steps.dat").write_text(
+        head + "0.05 0.1 0 1 nan\n0.1 0.5 0 1 0.3\n0.2 0.9 1 1 1.13\n"
+    )
     (steps / "0.347").mkdir()
     # a step that printed no Courant number (nan), and a line cut short by a kill
     (steps / "0.347" / "steps.dat").write_text(head + "0.35 1.0 1 1 0.9\n0.36 1.2 2 1 nan\n0.37 1")
     assert runner.run_courant_max(tmp_path, [0.95]) == pytest.approx(1.13)
+    assert runner.run_courant_max(tmp_path) == pytest.approx(1.13)
     assert runner.run_courant_max(tmp_path / "elsewhere", [0.95]) == pytest.approx(0.95)
     assert runner.run_courant_max(tmp_path / "elsewhere") is None
