@@ -152,6 +152,28 @@ def quantities(box: Box) -> list[str]:
     return [*het, "drag / weight", *corr, *kappa]
 
 
+def bin_rows(table: Path, widths: tuple[float, ...]) -> pd.DataFrame:
+    """A correction table's rows compared here: model B, n_p = 1, the Eulerian and
+    Lagrangian corrections in the phi_f bin holding <phi> = 0.1 at ``widths`` [d_p]."""
+    corr = pd.read_csv(table)
+    corr["filter_dp"] = corr.filter_dp.round(6)  # 3 x 3.0000000000000004 d_p is 9 d_p
+    return corr[
+        (corr.form == "B")
+        & (corr.n_p == 1)
+        & (corr.phi_lo <= 0.1)
+        & (corr.phi_hi > 0.1)
+        & corr.filter_dp.isin(widths)
+        & corr.method.isin(METHODS)
+    ]
+
+
+def kappa_rows(table: Path) -> pd.DataFrame:
+    """A kappa table's rows compared here: form B, n_p = 1, Eulerian and Lagrangian (raw
+    and baseline-divided)."""
+    kap = pd.read_csv(table)
+    return kap[(kap.form == "B") & (kap.n_p == 1) & kap.method.isin(METHODS)]
+
+
 def read_run(check_file: Path, table_file: Path, scene: str, seed: int, box: Box) -> Run:
     check = json.loads(check_file.read_text())
     het = check["heterogeneity"]
@@ -163,17 +185,7 @@ def read_run(check_file: Path, table_file: Path, scene: str, seed: int, box: Box
     run.values["structure across"] = float(np.mean([h["structure_lateral_cells"] for h in het]))
     run.values[SLIP] = float(np.mean([h["slip_over_wen_yu"] for h in het]))
     run.values["drag / weight"] = float(np.mean(check["drag_over_weight"]))
-    corr = pd.read_csv(table_file)
-    corr["filter_dp"] = corr.filter_dp.round(6)  # 3 x 3.0000000000000004 d_p is 9 d_p
-    sel = corr[
-        (corr.form == "B")
-        & (corr.n_p == 1)
-        & (corr.phi_lo <= 0.1)
-        & (corr.phi_hi > 0.1)
-        & corr.filter_dp.isin(box.widths)
-        & corr.method.isin(METHODS)
-    ]
-    for r in sel.itertuples():
+    for r in bin_rows(table_file, box.widths).itertuples():
         key = f"{r.method} {r.filter_dp:g} d_p"
         if key in run.values:
             raise SystemExit(f"{table_file}: more than one row for {key} at phi_f 0.1")
@@ -181,9 +193,8 @@ def read_run(check_file: Path, table_file: Path, scene: str, seed: int, box: Box
         run.intervals[key] = (float(r.ratio_lo), float(r.ratio_hi))
         run.reliable[key] = bool(r.reliable)
     if box.kappa:  # kappa (form B, n_p = 1; raw and baseline-divided) beside the table
-        kap = pd.read_csv(table_file.with_name(table_file.name.replace("_corrections", "_kappa")))
-        kap = kap[(kap.form == "B") & (kap.n_p == 1) & kap.method.isin(METHODS)]
-        for r in kap.itertuples():
+        kappa_file = table_file.with_name(table_file.name.replace("_corrections", "_kappa"))
+        for r in kappa_rows(kappa_file).itertuples():
             key = f"kappa {r.method}" + (" divided" if r.baseline_divided else "")
             if key in run.values:
                 raise SystemExit(f"{table_file}: more than one kappa row for {key}")

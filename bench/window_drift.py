@@ -45,6 +45,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import realizations  # beside this script: the rows the realizations compare
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = "d50_phi0.100"
@@ -54,7 +55,7 @@ RUNS = {
     for s in (2, 3, 4, 5, 6)
 }
 WIDTHS = (9.0, 15.0, 21.0)
-METHODS = ("eulerian", "lagrangian")
+METHODS = realizations.METHODS
 WINDOW = 10
 # the columns of a correction table kept (model B, n_p = 1, every bin and width)
 KEEP = ["method", "form", "n_p", "filter_dp", "phi_lo", "phi_hi", "ratio", "ratio_lo",
@@ -106,33 +107,22 @@ def compute(results: Path, out: Path, window: int) -> list[str]:
 
 
 def corrections_at(table: Path) -> dict[str, tuple[float, float, float]]:
-    """method + width -> (ratio, lo, hi) in the phi_f bin holding 0.1 (model B, n_p = 1)."""
-    corr = pd.read_csv(table)
-    corr["filter_dp"] = corr.filter_dp.round(6)
-    sel = corr[
-        (corr.form == "B")
-        & (corr.n_p == 1)
-        & (corr.phi_lo <= 0.1)
-        & (corr.phi_hi > 0.1)
-        & corr.filter_dp.isin(WIDTHS)
-        & corr.method.isin(METHODS)
-    ]
+    """method + width -> (ratio, lo, hi) in the phi_f bin holding 0.1 (model B, n_p = 1),
+    the rows bench/realizations.py compares."""
     return {
         f"{r.method} {r.filter_dp:g} d_p": (float(r.ratio), float(r.ratio_lo), float(r.ratio_hi))
-        for r in sel.itertuples()
+        for r in realizations.bin_rows(table, WIDTHS).itertuples()
     }
 
 
 def kappas(table: Path) -> dict[str, tuple[float, float, float]]:
-    kap = pd.read_csv(table)
-    kap = kap[(kap.form == "B") & (kap.n_p == 1) & kap.method.isin(METHODS)]
     return {
         f"kappa {r.method}" + (" divided" if r.baseline_divided else ""): (
             float(r.kappa),
             float(r.kappa_lo),
             float(r.kappa_hi),
         )
-        for r in kap.itertuples()
+        for r in realizations.kappa_rows(table).itertuples()
     }
 
 
