@@ -334,6 +334,19 @@ def fmt(q: str, v: float) -> str:
     return f"{v:.3f}" if q.startswith((*METHODS, "kappa")) or q == "drag / weight" else f"{v:.2f}"
 
 
+def interval_ratio(
+    sd: float, halves: np.ndarray, n: int
+) -> tuple[float, float, tuple[float, float]]:
+    """The spread ``sd`` between ``n`` values against their 95 % half-widths ``halves``:
+    the root-mean-square half-width, the ratio sd / (half-width / 1.96) (the within-run sd
+    each interval implies, pooled: about 1 where an interval is honest) and the ratio's
+    95 % range from chi-square, (n - 1) sd^2 / sigma^2 ~ chi2(n - 1)."""
+    half = float(np.sqrt(np.mean(halves**2)))
+    ratio = sd / (half / 1.96)
+    lo, hi = (ratio * math.sqrt((n - 1) / stats_chi2.ppf(p, n - 1)) for p in (0.975, 0.025))
+    return half, ratio, (lo, hi)
+
+
 def describe_group(
     name: str, runs: list[Run], figures: Path, box: Box
 ) -> dict[str, tuple[float, float, int]]:
@@ -362,15 +375,8 @@ def describe_group(
         # runs whose interval is determined (too few independent snapshots leave none)
         known = [r for r in runs if q in r.intervals and np.isfinite(r.intervals[q]).all()]
         if known and n > 1:
-            # the within-run sd each interval implies (half-width / 1.96), pooled as the
-            # root mean square: the spread between runs an honest interval predicts
             halves = np.array([(r.intervals[q][1] - r.intervals[q][0]) / 2 for r in known])
-            half = float(np.sqrt(np.mean(halves**2)))
-            ratio = sd / (half / 1.96)
-            # chi-square: (n - 1) sd^2 / sigma^2 ~ chi2(n - 1), so the ratio's 95 % range
-            lo_r, hi_r = (
-                ratio * math.sqrt((n - 1) / stats_chi2.ppf(p, n - 1)) for p in (0.975, 0.025)
-            )
+            half, ratio, (lo_r, hi_r) = interval_ratio(sd, halves, n)
             held = sum(
                 r.intervals[q][0]
                 <= np.mean([o.values[q] for o in runs if o is not r])

@@ -62,7 +62,13 @@ KEEP = ["method", "form", "n_p", "filter_dp", "phi_lo", "phi_hi", "ratio", "rati
         "ratio_hi", "n_effective", "reliable", "tau_int", "snapshots"]  # fmt: skip
 
 
-def compute(results: Path, out: Path, window: int) -> list[str]:
+def _kept(table: Path) -> pd.DataFrame:
+    """A correction table's rows and columns kept (model B, n_p = 1, both methods)."""
+    corr = pd.read_csv(table)
+    return corr[(corr.form == "B") & (corr.n_p == 1) & corr.method.isin(METHODS)][KEEP]
+
+
+def compute(results: Path, out: Path) -> list[str]:
     from coarsedrag import config, stages
 
     out.mkdir(parents=True, exist_ok=True)
@@ -75,31 +81,31 @@ def compute(results: Path, out: Path, window: int) -> list[str]:
         if not tables or not check.is_file():
             print(f"# {res}: no snapshot tables or case check; skipped", file=sys.stderr)
             continue
-        if len(tables) % window:
-            raise SystemExit(f"{res}: {len(tables)} snapshot tables, not whole windows of {window}")
+        if len(tables) % WINDOW:
+            raise SystemExit(f"{res}: {len(tables)} snapshot tables, not whole windows of {WINDOW}")
         cfg = config.load(ROOT / "config" / "scenes" / f"{scene}.yaml")
         cfg = config.validate(
             config.merge(cfg, config.load_yaml(ROOT / "bench" / "realizations" / overlay)),
             source=overlay,
         )
-        for k in range(len(tables) // window):
+        for k in range(len(tables) // WINDOW):
             with tempfile.TemporaryDirectory() as tmp:
                 stages.analyse(
-                    {CASE: tables[k * window : (k + 1) * window]},
+                    {CASE: tables[k * WINDOW : (k + 1) * WINDOW]},
                     cfg,
                     Path(tmp),
                     Path(tmp) / "summary.json",
                     baseline_tables={CASE: baseline},
                 )
-                corr = pd.read_csv(Path(tmp) / "corrections.csv")
-                corr = corr[(corr.form == "B") & (corr.n_p == 1) & corr.method.isin(METHODS)]
-                corr[KEEP].to_csv(out / f"{run}_w{k + 1}_corrections.csv", index=False)
+                _kept(Path(tmp) / "corrections.csv").to_csv(
+                    out / f"{run}_w{k + 1}_corrections.csv", index=False
+                )
                 shutil.copy(Path(tmp) / "kappa.csv", out / f"{run}_w{k + 1}_kappa.csv")
             print(f"# {run}: window {k + 1} analysed", file=sys.stderr)
         # the workflow's own analysis of the whole run (every snapshot)
-        corr = pd.read_csv(res / "analysis" / "corrections.csv")
-        corr = corr[(corr.form == "B") & (corr.n_p == 1) & corr.method.isin(METHODS)]
-        corr[KEEP].to_csv(out / f"{run}_all_corrections.csv", index=False)
+        _kept(res / "analysis" / "corrections.csv").to_csv(
+            out / f"{run}_all_corrections.csv", index=False
+        )
         shutil.copy(res / "analysis" / "kappa.csv", out / f"{run}_all_kappa.csv")
         shutil.copy(check, out / f"{run}_{CASE}.json")
         done.append(run)
@@ -164,11 +170,12 @@ def windows_of(run: str, figures: Path) -> tuple[list[dict[str, object]], dict[s
 
 
 def _tau_p() -> float:
-    """tau_p of the runs' one case (50 um at <phi> = 0.1), as the workflow computes it."""
+    """tau_p of the runs' one case, as the workflow computes it from their scene."""
     from coarsedrag import config
 
-    cfg = config.load(ROOT / "config" / "scenes" / "clusters-2l.yaml")
-    return float(config.cases(cfg)[0].tau_p)
+    (scene,) = {s for s, _, _ in RUNS.values()}
+    cfg = config.load(ROOT / "config" / "scenes" / f"{scene}.yaml")
+    return float(config.case_by_name(cfg, CASE).tau_p)
 
 
 def fmt_value(v: tuple[float, float, float]) -> str:
@@ -226,10 +233,8 @@ def _spread(wins: list[dict[str, object]], whole: dict[str, object], q: str) -> 
     halves = np.array([(v[2] - v[1]) / 2 for v in vals if np.isfinite(v[1:]).all()])
     line = f"      {q}: windows' sd {x.std(ddof=1):.3f}"
     if halves.size:
-        half = float(np.sqrt(np.mean(halves**2)))
-        line += (
-            f", their rms 95 % half-width {half:.3f} (ratio {x.std(ddof=1) / (half / 1.96):.2f})"
-        )
+        half, ratio, _ = realizations.interval_ratio(float(x.std(ddof=1)), halves, x.size)
+        line += f", their rms 95 % half-width {half:.3f} (ratio {ratio:.2f})"
         if halves.size < x.size:  # the sd over every window, the half-widths over fewer
             line += f" ({x.size - halves.size} window(s) without an interval)"
     x0, lo, hi = whole["values"][q]  # type: ignore[index]
@@ -302,8 +307,6 @@ def whole_runs(runs: dict[str, tuple[list[dict[str, object]], dict[str, object]]
     them against the root-mean-square of their 95 % half-widths / 1.96, with the ratio's
     chi-square 95 % range (as bench/realizations.py): about 1 where one run's interval
     holds the spread between runs."""
-    from scipy.stats import chi2
-
     wholes = [whole for _, whole in runs.values()]
     print(f"== the {len(runs)} whole runs: the spread between them against a run's interval")
     first = wholes[0]["values"]
@@ -318,12 +321,7 @@ def whole_runs(runs: dict[str, tuple[list[dict[str, object]], dict[str, object]]
             bounds = [w["values"][q][1:] for w in wholes]  # type: ignore[index]
             halves = np.array([(hi - lo) / 2 for lo, hi in bounds if np.isfinite([lo, hi]).all()])
             if halves.size:
-                n = x.size
-                half = float(np.sqrt(np.mean(halves**2)))
-                ratio = sd / (half / 1.96)
-                lo_r, hi_r = (
-                    ratio * math.sqrt((n - 1) / chi2.ppf(p, n - 1)) for p in (0.975, 0.025)
-                )
+                half, ratio, (lo_r, hi_r) = realizations.interval_ratio(sd, halves, x.size)
                 line += (
                     f", rms 95 % half-width {half:.3f}, ratio {ratio:.2f} "
                     f"(95 %: {lo_r:.2f}-{hi_r:.2f})"
@@ -407,7 +405,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--plot", type=Path, default=None, metavar="PNG")
     args = ap.parse_args(argv)
     if args.compute is not None:
-        done = compute(args.compute, args.figures / "windows", WINDOW)
+        done = compute(args.compute, args.figures / "windows")
         print(f"# computed {', '.join(done) or 'nothing'}", file=sys.stderr)
     runs = describe(args.figures)
     if args.plot is not None and runs:
