@@ -28,9 +28,11 @@ the 5-cell heterogeneity, the structure size, kappa and the 9 d_p corrections in
 sd between the runs in each window beside the sd between one run's windows (pooled): equal
 where runs differ only as a run differs from itself later (a fluctuation slower than a
 window but faster than the whole run), the former larger where runs settle in distinct
-states. The first window is the run that was committed as a
-realization (bench/figures/realizations/clusters-2l-seed*): the printout checks it is
-reproduced.
+states; and each later window against the first, paired over the runs (a shift common to
+the runs, as the end of a start-up would leave, against their independent spread:
+bench/startup_transient.py follows the start-up itself). The first window is the run that
+was committed as a realization (bench/figures/realizations/clusters-2l-seed*): the
+printout checks it is reproduced.
 """
 
 from __future__ import annotations
@@ -299,7 +301,27 @@ def across(runs: dict[str, tuple[list[dict[str, object]], dict[str, object]]]) -
             f"   {q}: {rows} | mean per window {means}; sd between runs per window "
             + ", ".join(f"{v:.3f}" for v in between_runs)
             + f"; sd between one run's windows (pooled) {within:.3f}"
+            + paired_against_first(table)
         )
+
+
+def paired_against_first(table: np.ndarray) -> str:
+    """Each later window against the first (rows: runs, columns: windows), paired over the
+    runs: the mean difference, its standard error sd / sqrt(n) (the runs are independent)
+    and the two-sided p-value of Student's t with n - 1 degrees of freedom; runs missing
+    either value are left out."""
+    from scipy.stats import t as student
+
+    parts = []
+    for k in range(1, table.shape[1]):
+        d = table[:, k] - table[:, 0]
+        d = d[np.isfinite(d)]
+        if d.size < 2:
+            continue
+        se = float(d.std(ddof=1) / math.sqrt(d.size))
+        p = float(2 * student.sf(abs(d.mean()) / se, d.size - 1)) if se > 0 else math.nan
+        parts.append(f"window {k + 1} {d.mean():+.3f} +- {se:.3f} (p = {p:.2f})")
+    return "; against window 1, paired over the runs: " + ", ".join(parts) if parts else ""
 
 
 def whole_runs(runs: dict[str, tuple[list[dict[str, object]], dict[str, object]]]) -> None:

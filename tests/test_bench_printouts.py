@@ -106,6 +106,7 @@ def _run(*args: str) -> str:
         ("realizations.py", [], "realizations.txt"),
         ("method_split.py", [], "method_split.txt"),
         ("window_drift.py", [], "window_drift.txt"),
+        ("startup_transient.py", [], "startup_transient.txt"),
         # the clusters rerun of 2026-12-24: its summary, its cost against the model, the machine
         (
             "clusters_summary.py",
@@ -878,10 +879,66 @@ def test_window_drift_tests_each_window_and_sets_the_runs_side_by_side(tmp_path)
     assert (
         "   kappa eulerian: seed3 3.000 3.200; seed5 2.800 2.800 | mean per window 2.900, 3.000; "
         "sd between runs per window "
-        "0.141, 0.283; sd between one run's windows (pooled) 0.100" in out
-    )
+        "0.141, 0.283; sd between one run's windows (pooled) 0.100; against window 1, paired "
+        "over the runs: window 2 +0.100 +- 0.100 (p = 0.50)" in out
+    )  # the differences +0.2 and 0: mean 0.1, sd 0.141, se 0.1, t = 1 on one dof: p = 0.5
     # the whole runs, 3.05 and 2.8: sd 0.177 against half-widths 0.1 (sd 0.051), 3.46
     line = next(x for x in out if x.startswith("   kappa eulerian: 3.050 2.800 | "))
     assert (
         "sd between runs 0.177, rms 95 % half-width 0.100, ratio 3.46 (95 %: 1.55-110.56)" in line
     )
+
+
+def test_startup_transient_tests_each_window_over_the_runs(tmp_path):
+    """Five 2 L runs to 50 tau_p: in 21-30 their slips rise by 2, 4, 6, 8 and 10 % (mean 6,
+    se 1.41: t = 4.24, drifts), in 31-40 they change by +3, -1, +1, -1, +3 % (mean 1, se
+    0.89: t = 1.12, no drift shown); their 5-cell heterogeneity is 10 in 21-30 and 10 (1 +
+    e) in 31-40, e = 4..12 %: the level +8.0 +- 1.4 % paired over the runs (t = 5.66); the
+    slip's levels are equal: no test; the 3 L run alone
+    has no ensemble test, and a group with no copied run says so."""
+    from scipy.stats import t as student
+
+    (tmp_path / "startup").mkdir()
+    rises = (0.02, 0.04, 0.06, 0.08, 0.10)
+    turns = (0.03, -0.01, 0.01, -0.01, 0.03)
+    lifts = (0.04, 0.06, 0.08, 0.10, 0.12)
+    for k in range(5):
+        rows = [{"t_over_tau": 0.09, "slip": 9.0, "std5": 9.0}]  # a fraction of a tau_p: out
+        for t in range(1, 51):
+            if 21 <= t <= 30:
+                slip, std5 = 2.0 * (1 + rises[k] * (t - 25.5) / 9), 10.0
+            elif 31 <= t <= 40:
+                slip, std5 = 2.0 * (1 + turns[k] * (t - 35.5) / 9), 10.0 * (1 + lifts[k])
+            else:
+                slip, std5 = 2.0, 10.0
+            rows.append({"t_over_tau": t + 0.001, "slip": slip, "std5": std5})
+        pd.DataFrame(rows).to_csv(tmp_path / "startup" / f"clusters-2l-long-seed{k + 2}.csv")
+    one = [{"t_over_tau": float(t), "slip": 3.0, "std5": 14.0} for t in range(1, 53)]
+    pd.DataFrame(one).to_csv(tmp_path / "startup" / "clusters.csv")
+    out = _run("bench/startup_transient.py", "--figures", str(tmp_path)).splitlines()
+    p_rise = 2 * student.sf(math.sqrt(18), 4)  # t = 6 / (3.162 / sqrt 5)
+    assert (
+        "      21-30 tau_p: level 2.000, change over the window +6.0 +- 1.4 % (mean over runs "
+        f"+- its standard error; t = +4.24, p = {p_rise:.3f}): the ensemble drifts: the "
+        "start-up has not ended" in out
+    )
+    p_turn = 2 * student.sf(1 / (2 / math.sqrt(5)), 4)
+    assert (
+        "      31-40 tau_p: level 2.000, change over the window +1.0 +- 0.9 % (mean over runs "
+        f"+- its standard error; t = +1.12, p = {p_turn:.3f}): no drift shown" in out
+    )
+    p_lift = 2 * student.sf(math.sqrt(32), 4)  # t = 8 / (3.162 / sqrt 5)
+    assert (
+        f"      31-40 against 21-30 tau_p: level +8.0 +- 1.4 % (paired over the runs; p = "
+        f"{p_lift:.3f})" in out
+    )
+    # the slip's levels are 2.0 in every run and window: no spread, no test
+    assert (
+        "      31-40 against 21-30 tau_p: level +0.0 +- 0.0 % (paired over the runs; p = nan)"
+        in out
+    )
+    assert "      43-52 tau_p: level 3.000, change over the window +0.0 % (one run: no " \
+        "ensemble test)" in out  # fmt: skip
+    assert "== 1 L (clusters-small), both surrogates: no runs copied" in out
+    # the fraction-of-a-tau_p row is left out: the largest std5 is the lifted 10.8 at 31
+    assert "      largest mean 10.800 at 31 tau_p (+-0.141)" in out
