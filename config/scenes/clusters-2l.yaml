@@ -11,6 +11,8 @@ domain:
   size_dp: [45, 45, 180]
   cell_dp: 3
 schedule:
+  # short for this box: over five packings the heterogeneity still rises through 21-30
+  # tau_p and stops at about 30 (bench/startup_transient.py); kept at 20 for its committed runs
   warmup_tau: 20
   snapshot_every_tau: 1
   snapshots: 10
