@@ -219,7 +219,9 @@ def _unsteady_note(checks: Sequence[Path]) -> list[str]:
         "or a later window of this run, may differ by more. A longer warm-up "
         "(schedule.warmup_tau) helps where the slip is still rising from the start; a "
         "longer snapshot window (schedule.snapshots) where it fluctuates slowly, or several "
-        "runs from other packings (solver.seed).</p>"
+        "runs from other packings (solver.seed). One run cannot tell the two apart; runs "
+        "from other packings can, the mean over them at each time following the start-up "
+        "alone (bench/startup_transient.py).</p>"
     ]
 
 
