@@ -17,6 +17,8 @@ straight-line change over the window (relative to the ensemble's level), their m
 standard error sd / sqrt(n) -- the runs are independent, so this error holds however slowly
 each run fluctuates -- and Student's t with n - 1 degrees of freedom. A mean change that
 differs from zero at p < 0.05: the ensemble drifts there, the start-up has not ended.
+The measures and tests are ``coarsedrag.startup``'s, which ``coarsedrag startup RUNDIR...``
+applies to a user's own realizations; this script keeps the committed groups and figure.
 
     .venv/bin/python bench/startup_transient.py --copy results  # read the runs (minutes)
     .venv/bin/python bench/startup_transient.py --plot bench/figures/startup_transient.png \
@@ -37,12 +39,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from coarsedrag import startup
+
 ROOT = Path(__file__).resolve().parents[1]
 CASE = "d50_phi0.100"
 WINDOW = 10  # tau_p: the scenes' snapshot window (10 snapshots 1 tau_p apart)
-LEVEL = 0.05  # a drift whose two-sided p-value is below this: the ensemble drifts
 BAND = 2.0  # the figure's band: standard errors of the ensemble mean
-QUANTITIES = {"slip": "slip / Wen & Yu", "std5": "std phi 5 cells / Poisson"}
+QUANTITIES = startup.QUANTITIES
 
 
 @dataclass(frozen=True)
@@ -92,21 +95,6 @@ def warmup_tau(scene: str) -> float:
     return float(raw["schedule"]["warmup_tau"])
 
 
-def read_run(rundir: Path, tau_p: float) -> pd.DataFrame:
-    """One row per kept time directory with particles (t = 0 left out: the packing)."""
-    from coarsedrag import structure
-    from coarsedrag.readers import openfoam
-
-    rows = []
-    for t, d in openfoam.time_directories(rundir):
-        if t <= 0 or not (d / "lagrangian").is_dir():
-            continue
-        h = structure.heterogeneity(openfoam.read_snapshot(rundir, t, check_mesh=False))
-        std5 = next(f["ratio"] for f in h["filtered"] if f["width"] == 5)
-        rows.append({"t_over_tau": t / tau_p, "slip": h["slip_over_wen_yu"], "std5": std5})
-    return pd.DataFrame(rows)
-
-
 def copy(results: Path, figures: Path) -> list[str]:
     out = figures / "startup"
     out.mkdir(parents=True, exist_ok=True)
@@ -118,87 +106,29 @@ def copy(results: Path, figures: Path) -> list[str]:
             if not rundir.is_dir():
                 print(f"# {run}: no {rundir}, skipped", file=sys.stderr)
                 continue
-            read_run(rundir, tau_p).to_csv(out / f"{run}.csv", index=False, float_format="%.6g")
+            startup.read_run(rundir, tau_p).to_csv(
+                out / f"{run}.csv", index=False, float_format="%.6g"
+            )
             print(f"# {run}: read", file=sys.stderr, flush=True)
             done.append(run)
     return done
 
 
-def pct(x: float) -> float:
-    """x in per cent, round-off's -0.0 printed as +0.0."""
-    return round(100.0 * x, 6) + 0.0
-
-
 def run_tables(group: Group, figures: Path) -> dict[str, pd.DataFrame]:
-    """Each copied run's table indexed by whole tau_p (its time directories rounded to the
-    nearest tau_p; the first ones, a fraction of a tau_p apart, are left out)."""
+    """Each copied run's table indexed by whole tau_p (its time directories on the grid of
+    whole tau_p; the first ones, a fraction of a tau_p apart, are left out)."""
     tables = {}
     for run in group.runs:
         f = figures / "startup" / f"{run}.csv"
         if f.exists():
-            t = pd.read_csv(f)
-            t["t"] = np.round(t["t_over_tau"]).astype(int)
-            tables[run] = t[np.abs(t["t_over_tau"] - t["t"]) < 0.05].groupby("t").last()
+            tables[run] = startup.on_grid(pd.read_csv(f), 1.0)
     return tables
 
 
 def ensemble(group: Group, figures: Path) -> pd.DataFrame:
     """Per whole tau_p up to the shortest run's end: the mean over the runs, its standard
-    error (sd / sqrt(n); NaN for one run) and n."""
-    tables = run_tables(group, figures)
-    if not tables:
-        return pd.DataFrame()
-    last = min(int(t.index.max()) for t in tables.values())
-    rows = []
-    for t in range(1, last + 1):
-        for q in QUANTITIES:
-            vals = np.array([tb.loc[t, q] for tb in tables.values() if t in tb.index])
-            if vals.size == 0:
-                continue
-            sd = float(np.std(vals, ddof=1)) if vals.size > 1 else np.nan
-            rows.append(
-                {"t": t, "q": q, "mean": float(vals.mean()), "se": sd / np.sqrt(vals.size),
-                 "sd": sd, "n": int(vals.size)}
-            )  # fmt: skip
-    return pd.DataFrame(rows)
-
-
-@dataclass(frozen=True)
-class Drift:
-    """One window's drift of a quantity over an ensemble: each run's straight-line change
-    over the window, relative to the ensemble's mean level there."""
-
-    t0: int
-    t1: int
-    level: float
-    drift: float  # mean over runs of (slope x window length) / level
-    se: float  # its standard error over the runs (runs are independent: sd / sqrt(n))
-    n: int
-
-    @property
-    def t_stat(self) -> float:
-        return self.drift / self.se if self.se > 1e-12 else float("nan")
-
-    @property
-    def p_value(self) -> float:
-        from scipy.stats import t as student
-
-        return float(2 * student.sf(abs(self.t_stat), self.n - 1))
-
-
-def window_drift(tables: dict[str, pd.DataFrame], q: str, t0: int, t1: int) -> Drift | None:
-    """The ensemble's drift of ``q`` over t0..t1 tau_p (every run must cover it)."""
-    slopes, levels = [], []
-    for tb in tables.values():
-        w = tb.loc[(tb.index >= t0) & (tb.index <= t1), q]
-        if len(w) < 3 or w.index.min() != t0 or w.index.max() != t1:
-            return None
-        slopes.append(np.polyfit(w.index.to_numpy(float), w.to_numpy(float), 1)[0])
-        levels.append(float(w.mean()))
-    level = float(np.mean(levels))
-    changes = np.asarray(slopes) * (t1 - t0) / level
-    se = float(np.std(changes, ddof=1) / np.sqrt(changes.size)) if changes.size > 1 else np.nan
-    return Drift(t0, t1, level, float(changes.mean()), se, int(changes.size))
+    error and n (``startup.ensemble``)."""
+    return startup.ensemble(run_tables(group, figures)).rename(columns={"k": "t"})
 
 
 def windows(group: Group, tables: dict[str, pd.DataFrame]) -> list[tuple[int, int]]:
@@ -233,58 +163,8 @@ def describe(group: Group, figures: Path) -> list[str]:
             f"      largest mean {peak['mean']:.3f} at {int(peak['t'])} tau_p"
             + (f" (+-{peak['se']:.3f})" if np.isfinite(peak["se"]) else "")
         )
-        spans = windows(group, tables)
-        for t0, t1 in spans:
-            d = window_drift(tables, q, t0, t1)
-            if d is None:
-                continue
-            if d.n < 2:
-                lines.append(
-                    f"      {t0}-{t1} tau_p: level {d.level:.3f}, change over the window "
-                    f"{pct(d.drift):+.1f} % (one run: no ensemble test)"
-                )
-                continue
-            verdict = (
-                "no spread between the runs: no test"
-                if not np.isfinite(d.p_value)
-                else "the ensemble drifts: the start-up has not ended"
-                if d.p_value < LEVEL
-                else "no drift shown"
-            )
-            lines.append(
-                f"      {t0}-{t1} tau_p: level {d.level:.3f}, change over the window "
-                f"{pct(d.drift):+.1f} +- {100 * d.se:.1f} % (mean over runs +- its standard "
-                f"error; t = {d.t_stat:+.2f}, p = {d.p_value:.3f}): {verdict}"
-            )
-        for (a0, a1), (b0, b1) in zip(spans, spans[1:], strict=False):
-            diff = level_change(tables, q, (a0, a1), (b0, b1))
-            if diff is not None:
-                lines.append(
-                    f"      {b0}-{b1} against {a0}-{a1} tau_p: level {pct(diff[0]):+.1f} +- "
-                    f"{100 * diff[1]:.1f} % (paired over the runs; p = {diff[2]:.3f})"
-                )
+        lines += startup.window_lines(tables, q, windows(group, tables))
     return lines
-
-
-def level_change(
-    tables: dict[str, pd.DataFrame], q: str, a: tuple[int, int], b: tuple[int, int]
-) -> tuple[float, float, float] | None:
-    """(mean over runs of each run's level in ``b`` over its level in ``a``, minus 1; its
-    standard error; the two-sided p-value of Student's t, n - 1 degrees of freedom)."""
-    from scipy.stats import t as student
-
-    ratios = []
-    for tb in tables.values():
-        la = tb.loc[(tb.index >= a[0]) & (tb.index <= a[1]), q].mean()
-        lb = tb.loc[(tb.index >= b[0]) & (tb.index <= b[1]), q].mean()
-        ratios.append(lb / la - 1.0)
-    r = np.asarray(ratios)
-    if r.size < 2:
-        return None
-    se = float(np.std(r, ddof=1) / np.sqrt(r.size))
-    # no spread (identical runs, round-off only): no test
-    p = float(2 * student.sf(abs(r.mean() / se), r.size - 1)) if se > 1e-12 else float("nan")
-    return float(r.mean()), se, p
 
 
 def plot(figures: Path, out: Path) -> None:

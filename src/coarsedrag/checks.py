@@ -7,7 +7,7 @@
   of the first half agrees with that of the second within the same tolerance; otherwise a
   warning says by how much it drifts. One run cannot tell a start-up that has not ended
   from a slip that fluctuates as slowly as the window; the mean over runs from other
-  packings at each time follows the start-up alone (``bench/startup_transient.py``).
+  packings at each time follows the start-up alone (``coarsedrag startup RUNDIR...``).
 * **Momentum budget.** DPMFoam's particles feel WenYuDrag in its model-B form
   (beta_i / eps, gas velocity and voidage of their cell) and gravity with gas buoyancy, so
   at steady state the total drag equals N V_p (rho_p - rho_g) |g|. The drag is recomputed
@@ -149,8 +149,8 @@ def case_checks(
             f"{100 * drift:.1f} % over the snapshots); drag / buoyant weight - 1 at the last "
             f"snapshot = {100 * budget:+.2f} %: lengthen the warm-up where the start-up has "
             "not ended, the snapshot window where the slip fluctuates as slowly as the window "
-            "(one run cannot tell which; runs from other packings can: "
-            "bench/startup_transient.py)"
+            "(one run cannot tell which; runs from other packings (solver.seed) can: "
+            "coarsedrag startup RUNDIR...)"
         )
     if snaps and snaps[0].backend == "MPPICFoam":
         msg += (

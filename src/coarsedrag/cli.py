@@ -1,6 +1,6 @@
 """Command line: ``coarsedrag inspect SNAPSHOT.h5``, ``coarsedrag filter SNAPSHOT.h5 ...``,
-``coarsedrag export SNAPSHOT.h5 -o out.vtu``, ``coarsedrag cost SCENE`` and
-``coarsedrag balance RUNDIR``."""
+``coarsedrag export SNAPSHOT.h5 -o out.vtu``, ``coarsedrag cost SCENE``,
+``coarsedrag balance RUNDIR`` and ``coarsedrag startup RUNDIR...``."""
 
 from __future__ import annotations
 
@@ -186,6 +186,22 @@ def _balance(args: argparse.Namespace) -> int:
     return 0
 
 
+def _startup(args: argparse.Namespace) -> int:
+    from . import startup
+
+    if args.snapshots is not None:
+        startup.check_window(args.snapshots)  # before minutes of reading
+    rs = startup.realizations(args.rundirs, progress=startup.progress_to_stderr)
+    if args.csv is not None:
+        e = startup.ensemble(rs.tables)
+        e.insert(1, "t_over_tau", [rs.time(int(k)) for k in e["k"]])
+        e.drop(columns="k").to_csv(args.csv, index=False, float_format="%.6g")
+        print(f"# wrote {args.csv}", file=sys.stderr)
+    for line in startup.describe(rs, args.snapshots):
+        print(line)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="coarsedrag", description=__doc__)
     sub = ap.add_subparsers(dest="command", required=True)
@@ -248,6 +264,22 @@ def main(argv: list[str] | None = None) -> int:
     )
     b.add_argument("rundirs", nargs="+", type=Path, help="results/<scene>/runs/<case>")
     b.set_defaults(func=_balance)
+    s = sub.add_parser(
+        "startup",
+        help="has the start-up ended? slip and heterogeneity per time over realizations of "
+        "one case (other packings), each snapshot window's drift tested over the runs",
+    )
+    s.add_argument(
+        "rundirs", nargs="+", type=Path, help="results/<scene>/runs/<case> of each realization"
+    )
+    s.add_argument(
+        "--snapshots",
+        type=int,
+        default=None,
+        help="snapshots per window (default: the whole snapshot window, one test)",
+    )
+    s.add_argument("--csv", type=Path, default=None, help="also write the per-time means here")
+    s.set_defaults(func=_startup)
     args = ap.parse_args(argv)
     try:
         return int(args.func(args))

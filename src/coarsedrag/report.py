@@ -221,7 +221,7 @@ def _unsteady_note(checks: Sequence[Path]) -> list[str]:
         "longer snapshot window (schedule.snapshots) where it fluctuates slowly, or several "
         "runs from other packings (solver.seed). One run cannot tell the two apart; runs "
         "from other packings can, the mean over them at each time following the start-up "
-        "alone (bench/startup_transient.py).</p>"
+        "alone (<code>coarsedrag startup RUNDIR...</code>).</p>"
     ]
 
 
