@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from coarsedrag import config, scene
 
 
@@ -48,3 +50,27 @@ def test_the_physics_summary_names_the_forces_each_backend_applies():
     cfg["backend"] = "cfdem"
     drag = next(x for x in scene.physics_summary(config.validate(cfg)) if x.startswith("drag"))
     assert "model A" in drag and "gradPForce" in drag, drag
+
+
+def warmup_warnings(cfg):
+    return [w for w in scene.warnings(config.validate(cfg)) if w.startswith("schedule.warmup")]
+
+
+def test_a_closure_warm_up_shorter_than_its_boxs_start_up_is_flagged():
+    # 50 um: L = 22.6 d_p, the clusters box 66 d_p = 2.9 L across: 10 + 29 tau_p
+    (case,) = config.cases(config.validate(config.load("clusters")))
+    assert scene.startup_tau(case) == pytest.approx(10 + 10 * 66 / 22.6, rel=0.01)
+    assert warmup_warnings(config.load("clusters")) == []  # 42 tau_p
+    # its first try, 28 tau_p: still rising at 38 tau_p (README); flagged
+    (w,) = warmup_warnings(config.load("clusters-38tau"))
+    assert "warmup_tau = 28" in w and "about 39 tau_p" in w and "extrapolated" not in w
+    assert "coarsedrag startup" in w
+    # 1 L across at 75 um (clusters-fr88, 25 tau_p): within what 1 L boxes needed
+    assert warmup_warnings(config.load("clusters-fr88")) == []
+    # the paper's 75 um box, 3.7 L, beyond the boxes measured: said so
+    (w,) = warmup_warnings(config.load("paper"))
+    assert "d75_phi" in w and "extrapolated to 3.7 L" in w
+    # a demo is not judged
+    cfg = config.load("clusters-38tau")
+    cfg["purpose"] = "demo"
+    assert warmup_warnings(cfg) == []

@@ -25,7 +25,26 @@ MAX_RESOLVED_CELL_DP = 4.0
 MIN_VERTICAL_FROUDE_LENGTHS = 4.0
 MIN_LATERAL_FROUDE_LENGTHS = 1.0
 MIN_WARMUP_TAU = 5.0
+#: the start-up lengthens with the box: over realizations (bench/startup_transient.py:
+#: MP-PIC, 50 um, <phi> = 0.1) it ended by about 20 tau_p at 1 L across (as far as runs of
+#: 30 tau_p show), 30 at 2 L (five runs), 40 at 3 L (one run); a closure's warm-up shorter
+#: than STARTUP_TAU_BASE + STARTUP_TAU_PER_L x (narrower lateral edge / L) is flagged
+STARTUP_TAU_BASE = 10.0
+STARTUP_TAU_PER_L = 10.0
 MIN_SNAPSHOTS = 10
+
+
+def froude_length(case: config.Case) -> float:
+    """L = v_t^2 / g, v_t the Wen & Yu terminal velocity of one particle (m)."""
+    v_t = physics.wen_yu_terminal_velocity(case.d_p, 0.0, case.material)
+    return v_t**2 / case.material.gravity
+
+
+def startup_tau(case: config.Case) -> float:
+    """The warm-up (tau_p) a box as wide as ``case``'s needed to leave its start-up, from the
+    realizations measured here (``STARTUP_TAU_*``)."""
+    across = min(case.lengths[0], case.lengths[1]) / froude_length(case)
+    return STARTUP_TAU_BASE + STARTUP_TAU_PER_L * across
 
 
 def physics_summary(cfg: Mapping[str, Any]) -> list[str]:
@@ -101,7 +120,7 @@ def warnings(cfg: Mapping[str, Any]) -> list[str]:
         return out
     for case in config.cases(cfg):
         v_t = physics.wen_yu_terminal_velocity(case.d_p, 0.0, case.material)
-        lv = v_t**2 / case.material.gravity  # the Froude length
+        lv = froude_length(case)
         need = [MIN_LATERAL_FROUDE_LENGTHS] * 2 + [MIN_VERTICAL_FROUDE_LENGTHS]
         short = [
             f"{'xyz'[i]} = {e / case.d_p:.0f} d_p < {need[i] * lv / case.d_p:.0f}"
@@ -120,10 +139,23 @@ def warnings(cfg: Mapping[str, Any]) -> list[str]:
             "backend mppic for a closure: MP-PIC replaces collisions by a particle-stress "
             "model, so the resolved data already carry a model; use it to explore, DEM to quote"
         )
+    startup = {c.name: startup_tau(c) for c in config.cases(cfg)}
+    widest = max(startup, key=startup.__getitem__)
     if sched["warmup_tau"] < MIN_WARMUP_TAU:
         out.append(
             f"schedule.warmup_tau = {sched['warmup_tau']}: shorter than {MIN_WARMUP_TAU:g} "
             "tau_p; the clusters may not have reached a statistical steady state (the paper: 10)"
+        )
+    elif sched["warmup_tau"] < startup[widest]:
+        across = (startup[widest] - STARTUP_TAU_BASE) / STARTUP_TAU_PER_L
+        beyond = f", extrapolated to {across:.1f} L" if across > 3.0 else ""
+        out.append(
+            f"schedule.warmup_tau = {sched['warmup_tau']}: shorter than the start-up measured "
+            f"in boxes as wide as {widest}'s (about {startup[widest]:.0f} tau_p: "
+            f"{STARTUP_TAU_BASE:g} + {STARTUP_TAU_PER_L:g} per v_t^2/g across; realizations of "
+            f"MP-PIC at 50 um, <phi> = 0.1, in 1-3 L boxes{beyond}, "
+            "bench/startup_transient.py): the first snapshots may fall in the start-up; runs "
+            "from other packings (solver.seed) tell, `coarsedrag startup RUNDIR...`"
         )
     if sched["snapshots"] < MIN_SNAPSHOTS:
         out.append(
