@@ -62,6 +62,11 @@ GROUPS = (
         tuple(f"clusters-small-seed{k}" for k in range(2, 10)),
     ),
     Group(
+        "1 L (clusters-small), both surrogates, run on to 50 tau_p",
+        "clusters-small",
+        tuple(f"clusters-small-long-seed{k}" for k in range(2, 7)),
+    ),
+    Group(
         "1 L (clusters-small), isotropy only",
         "clusters-small",
         ("clusters-small-isotropyonly",)

@@ -74,3 +74,17 @@ def test_a_closure_warm_up_shorter_than_its_boxs_start_up_is_flagged():
     cfg = config.load("clusters-38tau")
     cfg["purpose"] = "demo"
     assert warmup_warnings(cfg) == []
+
+
+def test_the_warm_up_follows_the_narrower_lateral_edge_and_one_warning_is_given():
+    cfg = config.load("clusters-fr88")  # 75 um: L = 64.7 d_p
+    cfg["domain"]["size_dp"] = [48, 96, 264]  # 0.74 L and 1.5 L across
+    cfg["analysis"]["filter_cells"] = [1, 3, 5]
+    cfg["schedule"]["warmup_tau"] = 12
+    (case,) = config.cases(config.validate(cfg))
+    assert scene.startup_tau(case) == pytest.approx(10 + 10 * 48 / 64.7, rel=0.01)
+    (w,) = warmup_warnings(cfg)
+    assert "about 17 tau_p" in w and "extrapolated to 0.74 L" in w  # below the boxes measured
+    cfg["schedule"]["warmup_tau"] = 4  # under 5 tau_p: that warning alone
+    (w,) = warmup_warnings(cfg)
+    assert "shorter than 5 tau_p" in w

@@ -191,7 +191,9 @@ def _startup(args: argparse.Namespace) -> int:
 
     if args.snapshots is not None:
         startup.check_window(args.snapshots)  # before minutes of reading
-    rs = startup.realizations(args.rundirs, progress=startup.progress_to_stderr)
+    rs = startup.realizations(
+        args.rundirs, progress=startup.progress_to_stderr, snapshots=args.snapshots
+    )
     if args.csv is not None:
         e = startup.ensemble(rs.tables)
         e.insert(1, "t_over_tau", [rs.time(int(k)) for k in e["k"]])

@@ -148,7 +148,7 @@ def warnings(cfg: Mapping[str, Any]) -> list[str]:
         )
     elif sched["warmup_tau"] < startup[widest]:
         across = (startup[widest] - STARTUP_TAU_BASE) / STARTUP_TAU_PER_L
-        beyond = f", extrapolated to {across:.1f} L" if across > 3.0 else ""
+        beyond = f", extrapolated to {across:.2g} L" if not 1.0 <= across <= 3.0 else ""
         out.append(
             f"schedule.warmup_tau = {sched['warmup_tau']}: shorter than the start-up measured "
             f"in boxes as wide as {widest}'s (about {startup[widest]:.0f} tau_p: "

@@ -37,7 +37,26 @@ LEVEL = 0.05  # a drift whose two-sided p-value is below this: the ensemble drif
 GRID_TOLERANCE = 0.05  # a time this far (in spacings) from the grid is left out
 QUANTITIES = {"slip": "slip / Wen & Yu", "std5": "std phi 5 cells / Poisson"}
 # what must agree for runs to be realizations of one case (the packing may differ)
-SAME_CASE_KEYS = ("d_p", "phi", "shape", "lengths", "material", "dt", "snapshot_times")
+SAME_CASE_KEYS = (
+    "application",
+    "d_p",
+    "phi",
+    "shape",
+    "lengths",
+    "material",
+    "dt",
+    "snapshot_times",
+    "interpolation",
+    "drive_correction",
+    "max_courant",
+)
+# ... and the solver's own dictionaries (the particle-phase models; the packing, in
+# kinematicCloudPositions, is what differs)
+SAME_CASE_FILES = (
+    "constant/kinematicCloudProperties",
+    "constant/transportProperties",
+    "constant/g",
+)
 
 
 def read_run(
@@ -125,10 +144,10 @@ class Drift:
 
 def window_drift(tables: Mapping[str, pd.DataFrame], q: str, k0: int, k1: int) -> Drift | None:
     """The ensemble's drift of ``q`` over grid points k0..k1 (every run must have both ends
-    and at least three points; None otherwise)."""
+    and at least three points with a value; None otherwise)."""
     slopes, levels = [], []
     for tb in tables.values():
-        w = tb.loc[(tb.index >= k0) & (tb.index <= k1), q]
+        w = tb.loc[(tb.index >= k0) & (tb.index <= k1), q].dropna()
         if len(w) < 3 or w.index.min() != k0 or w.index.max() != k1:
             return None
         slopes.append(np.polyfit(w.index.to_numpy(float), w.to_numpy(float), 1)[0])
@@ -143,12 +162,17 @@ def level_change(
     tables: Mapping[str, pd.DataFrame], q: str, a: tuple[int, int], b: tuple[int, int]
 ) -> tuple[float, float, float] | None:
     """(mean over runs of each run's level in ``b`` over its level in ``a``, minus 1; its
-    standard error; the two-sided p-value of Student's t, n - 1 degrees of freedom)."""
+    standard error; the two-sided p-value of Student's t, n - 1 degrees of freedom); None
+    unless every run has both ends of both windows."""
     ratios = []
     for tb in tables.values():
-        la = tb.loc[(tb.index >= a[0]) & (tb.index <= a[1]), q].mean()
-        lb = tb.loc[(tb.index >= b[0]) & (tb.index <= b[1]), q].mean()
-        ratios.append(lb / la - 1.0)
+        levels = []
+        for k0, k1 in (a, b):
+            w = tb.loc[(tb.index >= k0) & (tb.index <= k1), q].dropna()
+            if w.empty or w.index.min() != k0 or w.index.max() != k1:
+                return None
+            levels.append(float(w.mean()))
+        ratios.append(levels[1] / levels[0] - 1.0)
     r = np.asarray(ratios)
     if r.size < 2:
         return None
@@ -174,7 +198,15 @@ def window_lines(
     lines = []
     for k0, k1 in spans:
         d = window_drift(tables, q, k0, k1)
-        if d is None or not np.isfinite(d.level):
+        if d is None:
+            short = [r for r, tb in tables.items() if tb[q].dropna().index.max() < k1]
+            if short:
+                lines.append(
+                    f"      {label(k0)}-{label(k1)} tau_p: not covered by every run (ending "
+                    f"earlier: {', '.join(short)}): no test"
+                )
+            continue
+        if not np.isfinite(d.level):
             continue
         head = f"      {label(k0)}-{label(k1)} tau_p: level {d.level:.3f}, change over the window "
         if d.n < 2:
@@ -229,13 +261,16 @@ class Realizations:
         (default: one window, all of them); a shorter remainder is left out."""
         count = len(self.snapshots_tau)
         per = count if snapshots is None else snapshots
-        check_window(per)
+        check_window(per, count)
         return [(a, a + per - 1) for a in range(0, count - per + 1, per)]
 
 
-def check_window(snapshots: int) -> None:
+def check_window(snapshots: int, count: int | None = None) -> None:
+    """A window of ``snapshots`` snapshots, of ``count`` in the plan where known."""
     if snapshots < 3:
         raise ValueError(f"a window needs at least 3 snapshots (a straight line), not {snapshots}")
+    if count is not None and snapshots > count:
+        raise ValueError(f"a window of {snapshots} snapshots: the runs' plan has only {count}")
 
 
 def _metadata(rundir: Path) -> dict[str, object]:
@@ -246,24 +281,45 @@ def _metadata(rundir: Path) -> dict[str, object]:
     return openfoam.case_metadata(Path(rundir))
 
 
+def _text(path: Path) -> str | None:
+    return path.read_text() if path.is_file() else None
+
+
 def realizations(
-    rundirs: Sequence[Path], progress: Callable[[str], None] | None = None
+    rundirs: Sequence[Path],
+    progress: Callable[[str], None] | None = None,
+    snapshots: int | None = None,
 ) -> Realizations:
-    """Read every kept time of each run; the runs must be realizations of one case."""
+    """Read every kept time of each run; the runs must be realizations of one case (and,
+    with ``snapshots``, their plan must hold a window of that many: checked before reading)."""
     from . import physics
 
     if not rundirs:
         raise ValueError("no run directories given")
+    seen: dict[Path, Path] = {}
+    for r in rundirs:
+        here = Path(r).resolve()
+        if here in seen:
+            raise ValueError(
+                f"{r}: the same run as {seen[here]}: realizations must be different runs"
+            )
+        seen[here] = Path(r)
     metas = [_metadata(Path(r)) for r in rundirs]
     first = metas[0]
+    why = (
+        "not a realization of the same case (runs of one case from other packings, "
+        "solver.seed, are)"
+    )
     for r, m in zip(rundirs[1:], metas[1:], strict=True):
         for key in SAME_CASE_KEYS:
             if m.get(key) != first.get(key):
                 raise ValueError(
                     f"{r}: its {key} ({m.get(key)}) differs from {rundirs[0]}'s "
-                    f"({first.get(key)}): not a realization of the same case (runs of one "
-                    "case from other packings, solver.seed, are)"
+                    f"({first.get(key)}): {why}"
                 )
+        for name in SAME_CASE_FILES:
+            if _text(Path(r) / name) != _text(Path(rundirs[0]) / name):
+                raise ValueError(f"{r}: its {name} differs from {rundirs[0]}'s: {why}")
     mat = first["material"]
     assert isinstance(mat, dict)
     tau_p = physics.stokes_relaxation_time(
@@ -277,10 +333,21 @@ def realizations(
             f"{rundirs[0]}: {len(snaps)} snapshot time(s) in its plan: a window needs at least 3"
         )
     spacing = snaps[1] - snaps[0]
+    if np.abs(np.diff(snaps) - spacing).max() > GRID_TOLERANCE * spacing:
+        raise ValueError(
+            f"{rundirs[0]}: its snapshots are not evenly spaced: the windows need one spacing"
+        )
+    if snapshots is not None:
+        check_window(snapshots, len(snaps))
     tables, left_out = {}, {}
     for r in rundirs:
         raw = read_run(Path(r), tau_p, progress)
         grid = on_grid(raw, spacing, snaps[0])
+        if grid.empty:
+            raise ValueError(
+                f"{r}: no time directory with particles on the grid of its snapshot times "
+                f"({len(raw)} kept with particles): has it run?"
+            )
         tables[str(r)] = grid
         left_out[str(r)] = len(raw) - len(grid)
     return Realizations(
@@ -310,7 +377,7 @@ def describe(rs: Realizations, snapshots: int | None = None) -> list[str]:
             + ", ".join(f"{r} {k}" for r, k in skipped.items())
         )
     if e.empty:
-        return [*lines, "no time directory with particles on the grid in every run"]
+        return [*lines, "no time that the runs have in common on the snapshot grid"]
     lines.append("per time, the mean over the runs +- its standard error (n: runs with it):")
     head = "   t/tau_p  n"
     for label in QUANTITIES.values():
