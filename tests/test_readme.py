@@ -45,7 +45,7 @@ def workdir(tmp_path_factory):
     """A directory that looks like the project root after `make run`: the project's files
     linked in, the demo's snapshot path holding a snapshot, its run path a real run."""
     d = tmp_path_factory.mktemp("readme")
-    for name in PROJECT_FILES:
+    for name in (*PROJECT_FILES, "bench"):  # bench: the realizations' overlays
         (d / name).symlink_to(ROOT / name)
     snap = random_snapshot(seed=1, shape=(8, 8, 16), n=1000)  # the demo's grid
     snapshot.write(d / "results/demo/snapshots/d75_phi0.100/003.h5", snap)
@@ -70,6 +70,14 @@ def test_every_readme_command_runs_as_printed(command, workdir, tmp_path, reques
             report.parent.mkdir(parents=True, exist_ok=True)  # results/demo/ after `make run`
         elif args[0].endswith("snakemake"):
             args.append("-n")
+        if "startup" in args:  # realizations of one case: smoke runs from two packings
+            for seed, rundir in enumerate(args[2:], 1):
+                if not (workdir / rundir).exists():
+                    _, _, _, tmpl = smoke_template(
+                        tmp_path / f"tmpl{seed}", tasks=1, seed=seed, schedule={"warmup_tau":
+                        0.004, "snapshot_every_tau": 0.004, "snapshots": 3}
+                    )  # fmt: skip
+                    runner.run_case(tmpl, workdir / rundir, tmp_path / f"log{seed}.txt")
         if "balance" in args and not (workdir / args[-1]).exists():
             _, _, _, tmpl = smoke_template(
                 tmp_path / "tmpl", tasks=1, schedule={"warmup_tau": 0.004,
