@@ -178,7 +178,7 @@ def plot(figures: Path, out: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.9))
     for k, g in enumerate(GROUPS):
         e = ensemble(g, figures)
         if e.empty:
@@ -195,9 +195,10 @@ def plot(figures: Path, out: Path) -> None:
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     axes[0].set_title(f"realizations' mean +- {BAND:g} standard errors", fontsize=9)
-    axes[1].legend(fontsize=7, loc="lower right", title="dotted: each scene's warm-up end",
-                   title_fontsize=7)  # fmt: skip
-    fig.tight_layout()
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=7, loc="lower center", ncol=3, frameon=False,
+               title="dotted: each scene's warm-up end", title_fontsize=7)  # fmt: skip
+    fig.tight_layout(rect=(0, 0.14, 1, 1))
     fig.savefig(out, dpi=130)
     print(f"# wrote {out}", file=sys.stderr)
 
