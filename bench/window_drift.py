@@ -2,13 +2,16 @@
 run's domain-mean slip, and with it its corrections and kappa, still drift after the
 scene's warm-up, and do runs from different packings meet once it stops?
 
-The runs: `clusters-2l` seeds 2-6 (slips 2.45-3.01 x Wen & Yu's over 21-30 tau_p; the case
-check found none of the five steady) run on from their 30 tau_p write to 50 tau_p
-(bench/realizations/2l-long-seed*.yaml: 30 snapshots 1 tau_p apart, the workflow's resume
-of the same run directory).
+The runs (``--group``): ``2l`` (the default), `clusters-2l` seeds 2-6 (slips 2.45-3.01 x Wen
+& Yu's over 21-30 tau_p; the case check found none of the five steady) run on from their 30
+tau_p write to 50 tau_p (bench/realizations/2l-long-seed*.yaml: 30 snapshots 1 tau_p apart,
+the workflow's resume of the same run directory); ``1l``, `clusters-small` seeds 2-6 run
+from their packings to 50 tau_p (bench/realizations/long-seed*.yaml, the same 30 snapshots).
 
     .venv/bin/python bench/window_drift.py --compute results   # window tables from the runs
     .venv/bin/python bench/window_drift.py [--plot bench/figures/window_drift.png]
+    .venv/bin/python bench/window_drift.py --group 1l [--compute results] \
+        [--plot bench/figures/window_drift_1l.png]
 
 ``--compute RESULTS`` takes each run's per-snapshot tables
 (``RESULTS/<run>/corrections/d50_phi0.100/NNN.parquet``) in windows of ten
@@ -31,8 +34,8 @@ window but faster than the whole run), the former larger where runs settle in di
 states; and each later window against the first, paired over the runs (a shift common to
 the runs, as the end of a start-up would leave, against their independent spread:
 bench/startup_transient.py follows the start-up itself). The first window is the run that
-was committed as a realization (bench/figures/realizations/clusters-2l-seed*): the
-printout checks it is reproduced.
+was committed as a realization (bench/figures/realizations/clusters-2l-seed*,
+clusters-small-seed*): the printout checks it is reproduced.
 """
 
 from __future__ import annotations
@@ -51,11 +54,27 @@ import realizations  # beside this script: the rows the realizations compare
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = "d50_phi0.100"
-# long run -> (its scene, its overlay in bench/realizations/, the realization it extends)
-RUNS = {
-    f"clusters-2l-long-seed{s}": ("clusters-2l", f"2l-long-seed{s}.yaml", f"clusters-2l-seed{s}")
-    for s in (2, 3, 4, 5, 6)
+# per group: long run -> (its scene, its overlay in bench/realizations/, the realization whose
+# snapshots its first window repeats)
+GROUPS = {
+    "2l": {
+        f"clusters-2l-long-seed{s}": (
+            "clusters-2l",
+            f"2l-long-seed{s}.yaml",
+            f"clusters-2l-seed{s}",
+        )
+        for s in (2, 3, 4, 5, 6)
+    },
+    "1l": {
+        f"clusters-small-long-seed{s}": (
+            "clusters-small",
+            f"long-seed{s}.yaml",
+            f"clusters-small-seed{s}",
+        )
+        for s in (2, 3, 4, 5, 6)
+    },
 }
+Runs = dict[str, tuple[str, str, str]]
 WIDTHS = (9.0, 15.0, 21.0)
 METHODS = realizations.METHODS
 WINDOW = 10
@@ -70,12 +89,12 @@ def _kept(table: Path) -> pd.DataFrame:
     return corr[(corr.form == "B") & (corr.n_p == 1) & corr.method.isin(METHODS)][KEEP]
 
 
-def compute(results: Path, out: Path) -> list[str]:
+def compute(results: Path, out: Path, group: Runs) -> list[str]:
     from coarsedrag import config, stages
 
     out.mkdir(parents=True, exist_ok=True)
     done = []
-    for run, (scene, overlay, _) in RUNS.items():
+    for run, (scene, overlay, _) in group.items():
         res = results / run
         tables = sorted((res / "corrections" / CASE).glob("[0-9]*.parquet"))
         baseline = sorted((res / "corrections" / CASE).glob("b*.parquet"))
@@ -155,11 +174,13 @@ def _entry(part: list[dict], tables: tuple[Path, Path], tau_p: float) -> dict[st
     }
 
 
-def windows_of(run: str, figures: Path) -> tuple[list[dict[str, object]], dict[str, object]]:
+def windows_of(
+    run: str, figures: Path, group: Runs
+) -> tuple[list[dict[str, object]], dict[str, object]]:
     """Each committed window of ``run`` and the whole run (the workflow's own analysis)."""
     d = figures / "windows"
     het = json.loads((d / f"{run}_{CASE}.json").read_text())["heterogeneity"]
-    tau_p = _tau_p()
+    tau_p = _tau_p(group)
     out = []
     k = 1
     while (d / f"{run}_w{k}_corrections.csv").is_file():
@@ -171,11 +192,11 @@ def windows_of(run: str, figures: Path) -> tuple[list[dict[str, object]], dict[s
     return out, whole
 
 
-def _tau_p() -> float:
+def _tau_p(group: Runs) -> float:
     """tau_p of the runs' one case, as the workflow computes it from their scene."""
     from coarsedrag import config
 
-    (scene,) = {s for s, _, _ in RUNS.values()}
+    (scene,) = {s for s, _, _ in group.values()}
     cfg = config.load(ROOT / "config" / "scenes" / f"{scene}.yaml")
     return float(config.case_by_name(cfg, CASE).tau_p)
 
@@ -187,10 +208,10 @@ def fmt_value(v: tuple[float, float, float]) -> str:
     )
 
 
-def reproduced(run: str, figures: Path, first: dict[str, object]) -> str:
-    """The first window against the committed realization it extends: the same snapshots,
+def reproduced(run: str, figures: Path, first: dict[str, object], group: Runs) -> str:
+    """The first window against the committed realization it repeats: the same snapshots,
     so the same numbers (the analysis's bootstrap has a fixed seed)."""
-    realization = RUNS[run][2]
+    realization = group[run][2]
     d = figures / "realizations"
     ref = {
         **corrections_at(d / f"{realization}_corrections.csv"),
@@ -248,15 +269,17 @@ def _spread(wins: list[dict[str, object]], whole: dict[str, object], q: str) -> 
     return line
 
 
-def describe(figures: Path) -> dict[str, tuple[list[dict[str, object]], dict[str, object]]]:
+def describe(
+    figures: Path, group: Runs
+) -> dict[str, tuple[list[dict[str, object]], dict[str, object]]]:
     print(f"# corrections: model B, n_p = 1, phi_f bin holding <phi> = 0.1; windows of {WINDOW}")
     print("# snapshots (1 tau_p apart), each analysed as a run of its own (stages.analyse)")
     runs = {}
-    for run in RUNS:
+    for run in group:
         if not (figures / "windows" / f"{run}_{CASE}.json").is_file():
             print(f"== {run}: not committed")
             continue
-        wins, whole = windows_of(run, figures)
+        wins, whole = windows_of(run, figures, group)
         runs[run] = (wins, whole)
         print(f"== {run}: {len(wins)} windows")
         for k, w in enumerate(wins, 1):
@@ -266,7 +289,7 @@ def describe(figures: Path) -> dict[str, tuple[list[dict[str, object]], dict[str
         for q in sorted(whole["values"], key=_order):  # type: ignore[arg-type]
             if (line := _spread(wins, whole, q)) is not None:
                 print(line)
-        print(reproduced(run, figures, wins[0]))
+        print(reproduced(run, figures, wins[0], group))
     if len(runs) >= 2:
         across(runs)
         whole_runs(runs)
@@ -376,7 +399,10 @@ def _slip_series(het: list[dict[str, float]], tau_p: float) -> tuple[list[float]
 
 
 def plot(
-    runs: dict[str, tuple[list[dict[str, object]], dict[str, object]]], figures: Path, out: Path
+    runs: dict[str, tuple[list[dict[str, object]], dict[str, object]]],
+    figures: Path,
+    out: Path,
+    group: Runs,
 ) -> None:
     """Left: each long run's slip over Wen & Yu's per snapshot against t / tau_p; right:
     kappa (Eulerian, Lagrangian; raw) per window with its 95 % interval."""
@@ -385,12 +411,13 @@ def plot(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    tau_p = _tau_p()
+    tau_p = _tau_p(group)
+    (scene,) = {s for s, _, _ in group.values()}
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.5))
     colours = ("tab:green", "tab:red", "tab:orange", "tab:blue", "tab:purple")
-    for run, (wins, _) in runs.items():
-        c = colours[list(RUNS).index(run) % len(colours)]  # one colour per seed
-        name = run.replace("clusters-2l-long-", "")
+    for k_run, (run, (wins, whole)) in enumerate(runs.items()):
+        c = colours[list(group).index(run) % len(colours)]  # one colour per seed
+        name = run.rsplit("-", 1)[-1]
         het = json.loads((figures / "windows" / f"{run}_{CASE}.json").read_text())
         ax.plot(*_slip_series(het["heterogeneity"], tau_p), color=c, lw=1.4, marker=".", label=name)
         for w in wins[1:]:  # where each window starts
@@ -398,20 +425,27 @@ def plot(
         for m, (method, style) in enumerate((("eulerian", "o-"), ("lagrangian", "s--"))):
             q = f"kappa {method}"
             mids = [0.5 * sum(w["t"]) + 0.3 * m for w in wins]  # type: ignore[arg-type]
-            vals = [w["values"][q] for w in wins]  # type: ignore[index]
+            # a window without a kappa (its bins too few for Delta_f -> infinity): no point
+            vals = [w["values"].get(q, (np.nan,) * 3) for w in wins]  # type: ignore[attr-defined]
             y = np.array([v[0] for v in vals])
             lo = np.array([v[1] for v in vals])
             hi = np.array([v[2] for v in vals])
             err = [np.nan_to_num(y - lo), np.nan_to_num(hi - y)]  # no interval: no bar
             bx.errorbar(mids, y, yerr=err, fmt=style, color=c, capsize=3, label=f"{name} {method}")
+            # the whole run (every snapshot), hollow, right of the windows
+            x0, lo0, hi0 = whole["values"].get(q, (np.nan,) * 3)  # type: ignore[attr-defined]
+            t_end = float(whole["t"][1])  # type: ignore[index]
+            bx.errorbar([t_end + 2.0 + 0.6 * k_run + 0.3 * m], [x0],
+                        yerr=[[np.nan_to_num(x0 - lo0)], [np.nan_to_num(hi0 - x0)]],
+                        fmt=style[0], mfc="none", color=c, capsize=3)  # fmt: skip
     ax.set_xlabel("t / tau_p")
     ax.set_ylabel("domain-mean slip / Wen & Yu at <phi>")
-    ax.set_title("clusters-2l: the slip over the snapshots")
+    ax.set_title(f"{scene}: the slip over the snapshots")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     bx.set_xlabel("window centre, t / tau_p (10 snapshots each)")
     bx.set_ylabel("kappa (form B, raw)")
-    bx.set_title("kappa of each 10-snapshot window, 95 % intervals")
+    bx.set_title("kappa per window; hollow, right: whole run (95 % intervals)", fontsize=10)
     bx.grid(alpha=0.3)
     bx.set_ylim(bottom=min(bx.get_ylim()[0], 2.5) - 0.3)  # room for the legend below
     bx.legend(fontsize=7, ncol=3, loc="lower center")
@@ -425,13 +459,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--figures", type=Path, default=ROOT / "bench" / "figures")
     ap.add_argument("--compute", type=Path, default=None, metavar="RESULTS")
     ap.add_argument("--plot", type=Path, default=None, metavar="PNG")
+    ap.add_argument("--group", choices=sorted(GROUPS), default="2l", help="which long runs")
     args = ap.parse_args(argv)
+    group = GROUPS[args.group]
     if args.compute is not None:
-        done = compute(args.compute, args.figures / "windows")
+        done = compute(args.compute, args.figures / "windows", group)
         print(f"# computed {', '.join(done) or 'nothing'}", file=sys.stderr)
-    runs = describe(args.figures)
+    runs = describe(args.figures, group)
     if args.plot is not None and runs:
-        plot(runs, args.figures, args.plot)
+        plot(runs, args.figures, args.plot, group)
     return 0
 
 

@@ -106,6 +106,7 @@ def _run(*args: str) -> str:
         ("realizations.py", [], "realizations.txt"),
         ("method_split.py", [], "method_split.txt"),
         ("window_drift.py", [], "window_drift.txt"),
+        ("window_drift.py", ["--group", "1l"], "window_drift_1l.txt"),
         ("startup_transient.py", [], "startup_transient.txt"),
         # the clusters rerun of 2026-12-24: its summary, its cost against the model, the machine
         (
