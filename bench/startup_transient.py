@@ -75,7 +75,7 @@ GROUPS = (
     Group(
         "1.6 L (clusters-small in 36 x 36 x 144 d_p), both surrogates, to 40 tau_p",
         "clusters-small",
-        tuple(f"clusters-1p5l-seed{k}" for k in range(2, 6)),
+        tuple(f"clusters-1p5l-seed{k}" for k in range(2, 5)),
     ),
     Group(
         "2 L (clusters-2l), both surrogates, run on to 50 tau_p",

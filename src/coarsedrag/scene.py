@@ -27,7 +27,8 @@ MIN_LATERAL_FROUDE_LENGTHS = 1.0
 MIN_WARMUP_TAU = 5.0
 #: the start-up lengthens with the box: over realizations (bench/startup_transient.py:
 #: MP-PIC, 50 um, <phi> = 0.1) it ended by about 20 tau_p at 1 L across (five runs to 50
-#: tau_p), 30 at 2 L (five runs), 40 at 3 L (one run); a closure's warm-up shorter
+#: tau_p), 30 at 2 L (five runs), 40 at 3 L (one run), and, tried after, between 20 and 30
+#: at 1.6 L (three runs; the rule: 26); a closure's warm-up shorter
 #: than STARTUP_TAU_BASE + STARTUP_TAU_PER_L x (narrower lateral edge / L) is flagged
 STARTUP_TAU_BASE = 10.0
 STARTUP_TAU_PER_L = 10.0
